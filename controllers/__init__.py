@@ -1,0 +1,92 @@
+"""Control laws, registered by name (``mjctl list controllers``).  They never import MuJoCo.
+
+Every P4 controller is a :class:`controllers.cascade.QuadrotorCascade` with one law for the
+translational channels (x, y, z) and one for the rotational ones (roll, pitch, yaw), its
+constants derived from the shared :class:`controllers.tuning.ChannelTuning`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .cascade import QuadrotorCascade
+from .laws import APIDLaw, ASOCCLaw, SOCCLaw, STSMCLaw, TSMCLaw
+from .tuning import CHANNELS, ChannelTuning
+from mjctl.registry import Registry
+
+CONTROLLERS = Registry("controller")
+
+_POS, _ATT = slice(0, 3), slice(3, 6)
+_SCALAR_GAINS = ("zeta", "observer_bandwidth_factor")
+
+
+def _socc_gains(t: dict, zeta: float):
+    return t["wn"] ** 2, 2.0 * zeta * t["wn"]
+
+
+@CONTROLLERS.add("socc", tags=("perch", "P4"))
+def _make_socc(t: dict, zeta: float, dt: float):
+    k1, k2 = _socc_gains(t, zeta)
+    return [SOCCLaw(k1[s], k2[s], dt) for s in (_POS, _ATT)]
+
+
+@CONTROLLERS.add("asocc", tags=("perch", "P4", "proposed"))
+def _make_asocc(t: dict, zeta: float, dt: float):
+    k1, k2 = _socc_gains(t, zeta)
+    k_max = 2.0 * t["D"]
+    return [ASOCCLaw(k1[s], k2[s], gamma=2.0 * t["wo"][s], k_max=k_max[s], eps=k_max[s] / t["wo"][s], dt=dt)
+            for s in (_POS, _ATT)]
+
+
+@CONTROLLERS.add("stsmc", tags=("perch", "P4"))
+def _make_stsmc(t: dict, zeta: float, dt: float):
+    return [STSMCLaw(t["wn"][s], 1.5 * np.sqrt(t["C"][s]), 1.1 * t["C"][s], dt) for s in (_POS, _ATT)]
+
+
+@CONTROLLERS.add("tsmc", tags=("perch", "P4"))
+def _make_tsmc(t: dict, zeta: float, dt: float):
+    r = 5.0 / 3.0
+    switching = 1.1 * t["D"]
+    layer = switching / t["wo"] ** 2  # the layer's linear stiffness is omega_o^2, as ASOCC's observer
+    return [TSMCLaw(t["wn"][s] ** r, switching[s], layer[s], dt, p_over_q=r) for s in (_POS, _ATT)]
+
+
+@CONTROLLERS.add("apid", tags=("perch", "P4"))
+def _make_apid(t: dict, zeta: float, dt: float):
+    kp, kd = _socc_gains(t, zeta)
+    ki = t["wn"] ** 3 / 10.0
+    return [APIDLaw(kp[s], ki[s], kd[s], dt, i_limit=t["D"][s] / ki[s]) for s in (_POS, _ATT)]
+
+
+def make(name: str, params: dict, dt: float, gains: dict[str, str | float | tuple] | None = None) -> QuadrotorCascade:
+    """Build controller ``name`` for a vehicle's nominal ``params`` at control period ``dt``.
+
+    ``gains`` overrides fields of :class:`ChannelTuning` (wn, zeta, disturbance_bound,
+    disturbance_rate_bound, observer_bandwidth_factor); an unknown key or an invalid value raises
+    ValueError naming it.
+    """
+    factory = CONTROLLERS.get(name)
+    tuning = ChannelTuning()
+    known = [f.name for f in dataclasses.fields(ChannelTuning)]
+    for key, value in (gains or {}).items():
+        if key not in known:
+            raise ValueError(f"unknown gain {key!r} for {name}; known gains: {', '.join(known)}")
+        if isinstance(value, str):
+            try:
+                parts = [float(v) for v in value.split(",")]
+            except ValueError:
+                raise ValueError(f"gain {key}={value!r}: expected numbers") from None
+            value = parts[0] if key in _SCALAR_GAINS else tuple(parts)
+        if key not in _SCALAR_GAINS and np.ndim(value) == 0:
+            value = (float(value),) * len(CHANNELS)
+        tuning = dataclasses.replace(tuning, **{key: value})
+    arrays = tuning.arrays()
+    position_law, attitude_law = factory(arrays, float(tuning.zeta), dt)
+    controller = QuadrotorCascade(name, position_law, attitude_law, params, dt)
+    controller.gains = dataclasses.asdict(tuning)
+    return controller
+
+
+__all__ = ["CONTROLLERS", "ChannelTuning", "QuadrotorCascade", "make"]

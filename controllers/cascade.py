@@ -1,0 +1,156 @@
+"""The cascaded quadrotor controller every P4 law plugs into.
+
+    position/altitude laws  ->  virtual accelerations (v_x, v_y, v_z)
+    thrust      u1 = m (g + v_z) / max(cos(phi) cos(theta), cos 75 deg)      (P4 Eq. 3);
+                while perching, the thrust that balances the moments about the arm tip
+    desired roll/pitch from (v_x, v_y) and yaw; in the perching phase the pitch comes from the
+    reference and the translational loops hand over to the wall
+    attitude laws on the body-axis rotation-vector error  ->  angular accelerations
+    torques     tau = J v_att + omega x J omega
+    mixing      rotor thrusts from (u1, tau) by the inverse allocation, attitude first
+
+Euler-angle attitude laws (P4 Eqs. 25-27) meet gimbal lock at pitch 90 deg, which perching
+reaches; the attitude error here is log(R_d^T R), equal to the Euler-angle error for a
+single-axis rotation and defined everywhere (see :func:`mjctl.frames.attitude_error`).  The
+cos floor in u1 keeps the altitude law finite near 90 deg.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .laws import ChannelLaw
+from mjctl import frames
+
+COS_FLOOR = float(np.cos(np.deg2rad(75.0)))
+TILT_MAX = np.deg2rad(35.0)
+
+
+class NominalQuadrotor:
+    """Nominal parameters from the vehicle's params.toml (what the controller may know)."""
+
+    def __init__(self, params: dict):
+        v, r = params["vehicle"], params["rotors"]
+        self.mass = float(v["mass_kg"])
+        self.g = float(v["gravity_mps2"])
+        self.inertia = np.asarray(v["inertia_kgm2"], float)
+        self.thrust_max = float(r["thrust_max_n"])
+        pos = np.asarray(r["positions_m"], float)
+        spin = np.asarray(r["spin"], float)
+        kappa = float(r["yaw_torque_per_thrust_m"])
+        # wrench (F, tau_x, tau_y, tau_z) = A T for thrusts along body z at hub positions
+        self.allocation = np.stack([np.ones(4), pos[:, 1], -pos[:, 0], spin * kappa])
+        self.allocation_inv = np.linalg.inv(self.allocation)
+        tip = np.asarray(params["arm"]["tip_body_m"], float)
+        self.tip_slope = float(tip[2] / tip[0])  # z_t / x_t of the arm tip
+
+
+class QuadrotorCascade:
+    """Controller: ``__call__(t, obs, ref) -> rotor thrusts (n, 4) N``; see the module doc.
+
+    ``obs``: position (n,3) m world, velocity (n,3) m/s world, quat (n,4) wxyz body-to-world,
+    angular_velocity (n,3) rad/s body, optionally arm_contact (n,1) 0/1 (the arm's touch switch).  ``ref``: position (n,3), yaw (n,1), pitch (n,1) rad,
+    perching (n,1) 0/1.
+    """
+
+    def __init__(self, name: str, position_law: ChannelLaw, attitude_law: ChannelLaw, params: dict, dt: float):
+        self.name = name
+        self.position_law = position_law
+        self.attitude_law = attitude_law
+        self.nominal = NominalQuadrotor(params)
+        self.dt = float(dt)
+        self.n = 0
+        self._diag: dict[str, np.ndarray] = {}
+
+    def reset(self, n: int = 1) -> None:
+        self.n = n
+        self.position_law.reset(n)
+        self.attitude_law.reset(n)
+        self._diag = {}
+
+    def __call__(self, t: float, obs: dict[str, np.ndarray], ref: dict[str, np.ndarray]) -> np.ndarray:
+        nom = self.nominal
+        n = obs["position"].shape[0]
+        perching = ref["perching"][:, 0] > 0.5
+        rot = frames.quat_to_rotmat(obs["quat"])
+        rpy = frames.rotmat_to_euler_zyx(rot)
+
+        # translational channels (set-point tracking: reference rate 0)
+        e_pos = obs["position"] - ref["position"]
+        v_pos = self.position_law(e_pos, obs["velocity"])
+        lim = nom.g * np.tan(TILT_MAX)
+        v_pos = np.clip(v_pos, [-lim, -lim, -0.6 * nom.g], [lim, lim, 0.9 * nom.g])
+        # perching: the wall holds the position (static friction makes it uncontrollable, and
+        # a law would wind up against it), so the translational loops hand over: x and y for
+        # the whole perch, z while the arm touches (a bounce off the wall must not climb)
+        touching = obs["arm_contact"][:, 0] > 0.5 if "arm_contact" in obs else np.zeros(n, bool)
+        hold = np.zeros((n, 3), bool)
+        hold[:, 0:2] = perching[:, None]
+        hold[:, 2] = perching & touching
+        v_pos = np.where(hold, 0.0, v_pos)
+        tilt = np.maximum(np.cos(rpy[:, 0]) * np.cos(rpy[:, 1]), COS_FLOOR)
+        u1 = nom.mass * (nom.g + v_pos[:, 2]) / tilt
+        # perching: against the wall the vehicle pivots about the arm tip, so the thrust is the
+        # one whose moment about the tip balances gravity's at the reference pitch,
+        #   T x_t = m g (x_t cos(theta) + z_t sin(theta))   (tip at (x_t, z_t) in the body)
+        # (the measured-tilt law m g / cos(theta) would tip the vehicle over the wall: its thrust
+        # grows with pitch).  The perch is then statically stable for theta < atan(z_t / x_t).
+        theta_ref = ref["pitch"][:, 0]
+        u1_perch = nom.mass * (nom.g + v_pos[:, 2]) * (np.cos(theta_ref) + nom.tip_slope * np.sin(theta_ref))
+        u1 = np.where(perching, u1_perch, u1)
+        # the acceleration this thrust produces at the measured attitude: what the position
+        # laws' observers must integrate (the commanded one leads it by the attitude loop's lag)
+        v_realized = (u1 / nom.mass)[:, None] * rot[:, :, 2]
+        v_realized[:, 2] -= nom.g
+        self.position_law.advance(v_realized, ~hold)
+        yaw_d = ref["yaw"][:, 0]
+        ux = nom.mass * v_pos[:, 0] / u1
+        uy = nom.mass * v_pos[:, 1] / u1
+        sy, cy = np.sin(yaw_d), np.cos(yaw_d)
+        roll_d = np.arcsin(np.clip(ux * sy - uy * cy, -1.0, 1.0))
+        pitch_free = np.arcsin(np.clip((ux * cy + uy * sy) / np.cos(roll_d), -1.0, 1.0))
+        pitch_d = np.where(perching, ref["pitch"][:, 0], pitch_free)
+        rpy_d = np.stack([roll_d, pitch_d, yaw_d], axis=1)
+
+        # rotational channels
+        e_att = frames.attitude_error(rot, frames.euler_zyx_to_rotmat(rpy_d))
+        omega = obs["angular_velocity"]
+        v_att = self.attitude_law(e_att, omega)
+        self.attitude_law.advance(v_att, np.ones((n, 3), bool))
+        j = nom.inertia
+        tau = j * v_att + np.cross(omega, j * omega)
+
+        thrusts = self.mix(u1, tau)
+        self._diag = {"virtual_input": np.concatenate([v_pos, v_att], axis=1), "thrust": u1[:, None],
+                      "torque": tau, "attitude_desired": rpy_d}
+        for prefix, law in (("pos_", self.position_law), ("att_", self.attitude_law)):
+            for key, value in law.diagnostics().items():
+                self._diag[prefix + key] = value
+        return thrusts
+
+    def mix(self, u1: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Rotor thrusts (n, 4) for collective u1 (n,) and torques (n, 3), within [0, T_max].
+
+        Priorities, as in flight firmware: roll and pitch first (the collective moves as far as
+        needed for them to fit), then yaw, scaled down to what the remaining margin allows
+        (yaw authority is a few per cent of roll/pitch authority on a Crazyflie).
+        """
+        a_inv = self.nominal.allocation_inv
+        t_max = self.nominal.thrust_max
+        t_rp = (a_inv[None, :, 1:3] * tau[:, None, 0:2]).sum(axis=2)
+        lo = -t_rp.min(axis=1)
+        hi = t_max - t_rp.max(axis=1)
+        per_rotor = np.clip(u1 * a_inv[0, 0], np.minimum(lo, hi), np.maximum(lo, hi))
+        per_rotor = np.where(lo <= hi, per_rotor, 0.5 * (lo + hi))
+        base = t_rp + per_rotor[:, None]
+        t_yaw = a_inv[None, :, 3] * tau[:, 2:3]
+        # largest s in [0, 1] with 0 <= base + s t_yaw <= t_max for every rotor
+        room = np.where(t_yaw > 0, (t_max - base) / np.where(t_yaw > 0, t_yaw, 1.0),
+                        np.where(t_yaw < 0, -base / np.where(t_yaw < 0, t_yaw, -1.0), np.inf))
+        scale = np.clip(room.min(axis=1), 0.0, 1.0)
+        return np.clip(base + scale[:, None] * t_yaw, 0.0, t_max)
+
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        """Internal signals of the last call (n, k): virtual inputs, thrust, torques, desired
+        attitude, and each law's own (estimated disturbance, adaptive gain, sliding variable)."""
+        return self._diag

@@ -1,0 +1,44 @@
+"""The one tuning every controller's gains are derived from (documented procedure).
+
+P4's numeric gains were lost with its equations.  Instead of hand-tuning each controller, we
+fix, per channel, a bandwidth wn and damping zeta (P4's own PD analogy for SOCC-type laws:
+k1 = wn^2, k2 = 2 zeta wn) and the disturbance bounds the laws need (D >= |d|, C >= |d'|),
+and each law maps them to its constants by a fixed rule stated in its docstring.  The
+bandwidths are one decade apart from the motor lag (0.03 s -> 33 rad/s) for attitude and a
+factor 4-6 below attitude for position, the usual cascade separation; D covers P4's injected
+disturbance amplitudes with margin (Case I: 0.5 + 0.1 m/s^2, 5 + 0.5 rad/s^2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+@dataclass(frozen=True)
+class ChannelTuning:
+    """Per-channel (x, y, z, roll, pitch, yaw) design constants shared by all controllers."""
+
+    wn: tuple = (2.0, 2.0, 3.0, 12.0, 12.0, 6.0)  # rad/s
+    zeta: float = 1.0
+    # D >= |d|: P4's injected disturbances plus the wall contact, which to a free-flight law is
+    # a disturbance too (the pivot moment about the arm tip, L m g 0.15 / J ~ 230 rad/s^2).
+    disturbance_bound: tuple = (3.0, 3.0, 3.0, 250.0, 250.0, 50.0)  # m/s^2, rad/s^2
+    disturbance_rate_bound: tuple = (6.0, 6.0, 6.0, 500.0, 500.0, 100.0)  # C >= |d'|: m/s^3, rad/s^3
+    observer_bandwidth_factor: float = 2.0  # omega_o = factor * wn for observers and boundary layers
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {"wn": np.asarray(self.wn, float), "D": np.asarray(self.disturbance_bound, float),
+               "C": np.asarray(self.disturbance_rate_bound, float)}
+        for k, v in out.items():
+            if v.shape != (6,) or not np.all(np.isfinite(v)) or np.any(v <= 0):
+                raise ValueError(f"tuning {k} must be six finite positive numbers (x y z roll pitch yaw), got {v.tolist()}")
+        if not self.zeta > 0:
+            raise ValueError(f"tuning zeta must be > 0, got {self.zeta}")
+        if not self.observer_bandwidth_factor > 0:
+            raise ValueError(f"tuning observer_bandwidth_factor must be > 0, got {self.observer_bandwidth_factor}")
+        out["wo"] = self.observer_bandwidth_factor * out["wn"]
+        return out

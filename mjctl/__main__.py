@@ -1,0 +1,5 @@
+import sys
+
+from mjctl.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""Aerodynamic force models (pure numpy, batch-first).  See :mod:`mjctl.aero.rotor`."""

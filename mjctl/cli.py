@@ -1,0 +1,126 @@
+"""``mjctl`` command line: list, run, compare."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+
+def _gains(items: list[str]) -> dict[str, str]:
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise ValueError(f"--gain {item!r}: expected name=value")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def _cmd_list(args) -> int:
+    from mjctl.controllers import CONTROLLERS
+    from mjctl.tasks import TASKS
+
+    if args.what in ("tasks", "all"):
+        for n in TASKS.names():
+            print(f"task        {n:20s} tags: {', '.join(TASKS.tags(n))}")
+    if args.what in ("controllers", "all"):
+        for n in CONTROLLERS.names():
+            print(f"controller  {n:20s} tags: {', '.join(CONTROLLERS.tags(n))}")
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from mjctl import metrics, trajectory
+    from mjctl.controllers import make
+    from mjctl.runner import run_episode
+    from mjctl.tasks import registry
+
+    env = registry.load(args.task, seed=args.seed, overrides=args.set)
+    sc = env.task.scenario
+    controller = make(args.controller, sc.params, sc.cfg.sim.control_dt_s, _gains(args.gain))
+    t0 = time.perf_counter()
+    result = run_episode(env, controller, task_name=args.task)
+    wall = time.perf_counter() - t0
+    path = trajectory.save(args.output, result.arrays, result.meta)
+    a = result.arrays
+    print(f"{args.task} {args.controller} seed {args.seed}: {result.status} after {a['time'][-1]:.2f} s "
+          f"({result.length} samples, {wall:.1f} s wall)")
+    if result.length >= 2:
+        for ch in sc.error_channels:
+            m = metrics.tracking_metrics(a["time"], a[f"err/{ch}"])
+            print(f"  {ch:5s} " + "  ".join(f"{k} {v:.4f}" for k, v in m.items()))
+    print(f"trajectory: {path}")
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from mjctl import study
+
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    out = Path(args.output)
+    t0 = time.perf_counter()
+    summary = study.compare(args.task, controllers, args.trials, seed=args.seed, workers=args.workers,
+                            out_dir=out, overrides=args.set, gains=_gains(args.gain), progress=not args.quiet)
+    wall = time.perf_counter() - t0
+    print((out / "table.md").read_text())
+    if args.json:
+        contract = {k: summary[k] for k in ("task", "trials", "seed")}
+        contract["results"] = {c: {"failed": r["failed"], "metrics": r["metrics"]} for c, r in summary["results"].items()}
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(contract, indent=1))
+    print(f"{args.trials} trials x {len(controllers)} controllers in {wall:.1f} s wall")
+    print(f"table: {out / 'table.md'}   per-trial metrics: {out / 'metrics.csv'}")
+    print(f"figures: {', '.join(str(p) for p in sorted(out.glob('fig_*.png')))}")
+    print(f"trajectories: {out}/<controller>/trial_<seed>.npz" + (f"   json: {args.json}" if args.json else ""))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mjctl", description="MuJoCo flight-control sandbox")
+    sub = p.add_subparsers(dest="command", required=True)
+    ls = sub.add_parser("list", help="registered tasks and controllers")
+    ls.add_argument("what", nargs="?", default="all", choices=("all", "tasks", "controllers"))
+    ls.set_defaults(func=_cmd_list)
+
+    run = sub.add_parser("run", help="one episode through the dm-control task, written as a trajectory")
+    run.add_argument("task")
+    run.add_argument("--controller", required=True)
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    run.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE")
+    run.add_argument("-o", "--output", default="run.npz")
+    run.set_defaults(func=_cmd_run)
+
+    cmp_ = sub.add_parser("compare", help="Monte Carlo comparison of controllers (paired seeds)")
+    cmp_.add_argument("task")
+    cmp_.add_argument("--controllers", required=True, help="comma-separated, e.g. asocc,socc")
+    cmp_.add_argument("--trials", type=int, default=10)
+    cmp_.add_argument("--seed", type=int, default=0)
+    cmp_.add_argument("--workers", type=int, default=1)
+    cmp_.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    cmp_.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE")
+    cmp_.add_argument("-o", "--output", default="out/study")
+    cmp_.add_argument("--json", default=None)
+    cmp_.add_argument("--quiet", action="store_true")
+    cmp_.set_defaults(func=_cmd_compare)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from mjctl.config import ConfigError
+    from mjctl.registry import UnknownNameError
+    from mjctl.trajectory import TrajectoryError
+
+    try:
+        return args.func(args)
+    except (UnknownNameError, ConfigError, TrajectoryError, ValueError) as exc:
+        print(f"mjctl: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

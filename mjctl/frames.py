@@ -1,0 +1,139 @@
+"""The one place where MuJoCo's z-up world meets aerospace attitude conventions.
+
+World frame: MuJoCo's, x forward (toward the wall in the perching scene), y left, z up.
+Body frame: FLU (x forward, y left, z up = thrust axis).  Euler angles are Z-Y-X (yaw psi,
+pitch theta, roll phi) with R = Rz(psi) Ry(theta) Rx(phi) mapping body to world.  A positive
+pitch rotates the nose down and tilts the thrust toward +x; this is the convention of the
+standard quadrotor model that P4 Eq. (3) uses (x-acceleration (c phi s theta c psi + s phi s psi) u1/m).
+
+All functions take a leading batch axis: quaternions (n, 4) as w, x, y, z; rotation
+matrices (n, 3, 3); angles in radians.  They are written with element-wise numpy only (no
+BLAS matmul), so row k of a batch is bit-identical to the same row computed alone.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def quat_to_rotmat(q: np.ndarray) -> np.ndarray:
+    """Body-to-world rotation matrices (n, 3, 3) from unit quaternions (n, 4), w first."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    r = np.empty((q.shape[0], 3, 3))
+    r[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    r[:, 0, 1] = 2 * (x * y - w * z)
+    r[:, 0, 2] = 2 * (x * z + w * y)
+    r[:, 1, 0] = 2 * (x * y + w * z)
+    r[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    r[:, 1, 2] = 2 * (y * z - w * x)
+    r[:, 2, 0] = 2 * (x * z - w * y)
+    r[:, 2, 1] = 2 * (y * z + w * x)
+    r[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return r
+
+
+def euler_zyx_to_rotmat(rpy: np.ndarray) -> np.ndarray:
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (n, 3, 3) from (n, 3) roll, pitch, yaw in rad.
+
+    Well defined at every attitude, pitch = +-90 deg included (only the inverse map is singular).
+    """
+    cr, sr = np.cos(rpy[:, 0]), np.sin(rpy[:, 0])
+    cp, sp = np.cos(rpy[:, 1]), np.sin(rpy[:, 1])
+    cy, sy = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
+    r = np.empty((rpy.shape[0], 3, 3))
+    r[:, 0, 0] = cy * cp
+    r[:, 0, 1] = cy * sp * sr - sy * cr
+    r[:, 0, 2] = cy * sp * cr + sy * sr
+    r[:, 1, 0] = sy * cp
+    r[:, 1, 1] = sy * sp * sr + cy * cr
+    r[:, 1, 2] = sy * sp * cr - cy * sr
+    r[:, 2, 0] = -sp
+    r[:, 2, 1] = cp * sr
+    r[:, 2, 2] = cp * cr
+    return r
+
+
+def rotmat_to_euler_zyx(r: np.ndarray) -> np.ndarray:
+    """(n, 3) roll, pitch, yaw in rad from body-to-world matrices (n, 3, 3).
+
+    At pitch = +-90 deg roll and yaw are not separable (gimbal lock); this returns a valid
+    pair (roll absorbs the difference).  Controllers here never difference Euler angles near
+    that point: they use :func:`attitude_error`, which is singularity-free.
+    """
+    pitch = np.arcsin(np.clip(-r[:, 2, 0], -1.0, 1.0))
+    roll = np.arctan2(r[:, 2, 1], r[:, 2, 2])
+    yaw = np.arctan2(r[:, 1, 0], r[:, 0, 0])
+    locked = np.hypot(r[:, 2, 1], r[:, 2, 2]) < 1e-9
+    if np.any(locked):
+        yaw = np.where(locked, 0.0, yaw)
+        roll = np.where(locked, np.arctan2(-r[:, 0, 1], r[:, 1, 1]), roll)
+    return np.stack([roll, pitch, yaw], axis=1)
+
+
+def quat_to_euler_zyx(q: np.ndarray) -> np.ndarray:
+    """(n, 3) roll, pitch, yaw in rad from quaternions (n, 4), w first."""
+    return rotmat_to_euler_zyx(quat_to_rotmat(q))
+
+
+def mat_t_mat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a^T b for stacks of 3x3 matrices, element-wise (no BLAS): (n, 3, 3)."""
+    return (a[:, :, :, None] * b[:, :, None, :]).sum(axis=1)
+
+
+def rotate(r: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """r v for (n, 3, 3) matrices and (n, 3) vectors."""
+    return (r * v[:, None, :]).sum(axis=2)
+
+
+def rotate_t(r: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """r^T v for (n, 3, 3) matrices and (n, 3) vectors (world to body for body-to-world r)."""
+    return (r * v[:, :, None]).sum(axis=1)
+
+
+def attitude_error(r: np.ndarray, r_des: np.ndarray) -> np.ndarray:
+    """Rotation-vector attitude error log(R_des^T R) in the body frame, (n, 3) rad.
+
+    Components are the roll, pitch and yaw errors about the body axes.  For a rotation about
+    a single axis they equal the Euler-angle error exactly; unlike Euler differences they stay
+    defined at pitch = 90 deg, which the perching manoeuvre reaches.
+    """
+    e = mat_t_mat(r_des, r)
+    vee = np.stack([e[:, 2, 1] - e[:, 1, 2], e[:, 0, 2] - e[:, 2, 0], e[:, 1, 0] - e[:, 0, 1]], axis=1)
+    cos_angle = np.clip((e[:, 0, 0] + e[:, 1, 1] + e[:, 2, 2] - 1.0) * 0.5, -1.0, 1.0)
+    angle = np.arccos(cos_angle)
+    sin_angle = np.sin(angle)
+    # angle / (2 sin angle) -> 1/2 as angle -> 0
+    scale = np.where(sin_angle > 1e-9, angle / np.maximum(2.0 * sin_angle, 1e-300), 0.5)
+    return vee * scale[:, None]
+
+
+def sig(x: np.ndarray, a: float | np.ndarray) -> np.ndarray:
+    """sig(x)^a = |x|^a sign(x), element-wise."""
+    return np.abs(x) ** a * np.sign(x)
+
+
+def mat_mat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a b for stacks of 3x3 matrices, element-wise (no BLAS): (n, 3, 3)."""
+    return (a[:, :, :, None] * b[:, None, :, :]).sum(axis=2)
+
+
+def rotmat_to_quat(r: np.ndarray) -> np.ndarray:
+    """Unit quaternions (n, 4), w first and w >= 0, from rotation matrices (n, 3, 3)."""
+    n = r.shape[0]
+    tr = r[:, 0, 0] + r[:, 1, 1] + r[:, 2, 2]
+    cand = np.stack([1 + tr, 1 + 2 * r[:, 0, 0] - tr, 1 + 2 * r[:, 1, 1] - tr, 1 + 2 * r[:, 2, 2] - tr], axis=1)
+    k = np.argmax(cand, axis=1)
+    q = np.empty((n, 4))
+    s = np.sqrt(np.maximum(cand[np.arange(n), k], 1e-300)) * 2.0  # 4 * |q_k|
+    m = {
+        0: (s / 4, (r[:, 2, 1] - r[:, 1, 2]) / s, (r[:, 0, 2] - r[:, 2, 0]) / s, (r[:, 1, 0] - r[:, 0, 1]) / s),
+        1: ((r[:, 2, 1] - r[:, 1, 2]) / s, s / 4, (r[:, 0, 1] + r[:, 1, 0]) / s, (r[:, 0, 2] + r[:, 2, 0]) / s),
+        2: ((r[:, 0, 2] - r[:, 2, 0]) / s, (r[:, 0, 1] + r[:, 1, 0]) / s, s / 4, (r[:, 1, 2] + r[:, 2, 1]) / s),
+        3: ((r[:, 1, 0] - r[:, 0, 1]) / s, (r[:, 0, 2] + r[:, 2, 0]) / s, (r[:, 1, 2] + r[:, 2, 1]) / s, s / 4),
+    }
+    for case, comps in m.items():
+        sel = k == case
+        if np.any(sel):
+            q[sel] = np.stack(comps, axis=1)[sel]
+    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
+    return q / np.sqrt((q * q).sum(axis=1, keepdims=True))

@@ -1,0 +1,161 @@
+"""The closed loop: one episode through dm-control, or N trials in lock-step on a Batch.
+
+Both paths call the same scenario methods in the same order each control period k:
+
+    obs_k = observe(k, state);  ref_k = reference(t_k);  cmd_k = controller(t_k, obs_k, ref_k)
+    record sample k;  then n_sub times: xfrc_applied = wrench(t, k, state); mj_step
+    status after the period (crashed / diverged / completed / time_limit ends the trial)
+
+so trial k of a batch is bit-identical to a single episode with seed k (a test checks it).
+A trial that ends early keeps its samples up to that point; the others go on.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import mujoco
+import mujoco.batch
+import numpy as np
+from dm_control.rl.control import PhysicsError
+
+from mjctl import __version__
+
+
+@dataclass
+class TrialResult:
+    """One trial's samples at the control rate: name -> (K, ...) array; plus its status."""
+
+    seed: int
+    status: str
+    arrays: dict[str, np.ndarray]
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def length(self) -> int:
+        return int(self.arrays["time"].shape[0])
+
+
+class _Recorder:
+    """Collects one (n, ...) dict per control sample; ``trial(i, length)`` slices trial i."""
+
+    def __init__(self):
+        self.samples: list[dict[str, np.ndarray]] = []
+
+    def add(self, sample: dict[str, np.ndarray]) -> None:
+        self.samples.append({k: np.array(v, dtype=float, copy=True) for k, v in sample.items()})
+
+    def trial(self, i: int, length: int) -> dict[str, np.ndarray]:
+        keys = self.samples[0].keys() if self.samples else []
+        return {k: np.stack([s[k][i] for s in self.samples[:length]]) for k in keys}
+
+
+def _sample(scenario, k, t, time_now, state, sensordata, obs, ref, cmd, diag, draws) -> dict[str, np.ndarray]:
+    """Sample k of every channel group (n, ...) arrays; the trajectory file's channels."""
+    err = scenario.errors(state, ref)
+    contact = scenario.contact(sensordata)
+    out = {"time": time_now, "qpos": state["qpos"], "qvel": state["qvel"], "act": state["act"], "ctrl": cmd}
+    out.update({f"obs/{key}": v for key, v in obs.items()})
+    out.update({f"ref/{key}": v for key, v in ref.items()})
+    out.update({f"err/{ch}": err[:, i] for i, ch in enumerate(scenario.error_channels)})
+    out["cmd/rotor_thrust"] = cmd
+    out.update({f"diag/{key}": v for key, v in diag.items()})
+    out["truth/disturbance"] = scenario.disturbance(t, k, draws)
+    out["truth/arm_contact"] = contact["arm_contact"][:, 0]
+    out["truth/contact_force"] = contact["contact_force"]
+    out["truth/tip_gap"] = scenario.tip_gap(state)
+    return out
+
+
+def episode_meta(task_name: str, scenario, controller, seed: int, status: str) -> dict:
+    """Metadata for a trajectory file (self-contained: the compiled scene's MJCF included)."""
+    from mjctl.config import to_dict
+
+    return {"task": task_name, "controller": controller.name, "gains": getattr(controller, "gains", {}),
+            "seed": int(seed), "status": status, "config": to_dict(scenario.cfg),
+            "control_dt_s": scenario.cfg.sim.control_dt_s, "physics_dt_s": scenario.cfg.sim.physics_dt_s,
+            "versions": {"mjctl": __version__, "mujoco": mujoco.__version__},
+            "error_channels": list(scenario.error_channels), "model_xml": scenario.spec_xml}
+
+
+def run_episode(env, controller, task_name: str = "") -> TrialResult:
+    """One episode through the dm-control Environment ``env`` with ``controller``."""
+    task, physics = env.task, env.physics
+    sc = task.scenario
+    controller.reset(1)
+    timestep = env.reset()
+    recorder = _Recorder()
+    status = "running"
+    seed = int(task.draws["seed"][0])
+    for k in range(sc.n_control):
+        t = k * sc.cfg.sim.control_dt_s
+        batched = {key: np.asarray(v, float)[None] for key, v in timestep.observation.items()}
+        obs = {key: v for key, v in batched.items() if not key.startswith("ref_") and key != "time"}
+        ref = {key[4:]: v for key, v in batched.items() if key.startswith("ref_")}
+        cmd = controller(t, obs, ref)
+        d = physics.data
+        recorder.add(_sample(sc, k, np.array([t]), np.array([d.time]), task._state(physics), d.sensordata[None],
+                             obs, ref, cmd, controller.diagnostics(), task.draws))
+        try:
+            timestep = env.step(cmd[0])
+        except PhysicsError:
+            status = "diverged"
+            break
+        if timestep.last():
+            status = task.status
+            break
+    return TrialResult(seed, status, recorder.trial(0, len(recorder.samples)),
+                       episode_meta(task_name, sc, controller, seed, status))
+
+
+def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0,
+              on_step: Callable[[int], None] | None = None) -> list[TrialResult]:
+    """Trials with ``seeds`` in lock-step on one ``mujoco.batch.Batch``; results in seed order."""
+    seeds = np.asarray(seeds, dtype=np.int64)
+    n = seeds.shape[0]
+    model = scenario.build_model()
+    batch = mujoco.batch.Batch(model, nsim=n, nthread=nthread)
+    draws = scenario.sample(seeds)
+    bid = scenario.body_id
+    batch.expand("body_inertia")[:, bid] = draws["inertia_true"]
+    batch.set_const()
+    batch.reset()
+    qpos, qvel, act, ctrl = (batch.bind(f) for f in ("qpos", "qvel", "act", "ctrl"))
+    xfrc, time_now, sensordata = batch.bind("xfrc_applied"), batch.bind("time"), batch.bind("sensordata")
+    qpos[:] = scenario.initial_qpos(n)
+    batch.forward()
+    state = scenario.state_views(qpos, qvel, act)
+    controller.reset(n)
+    recorder = _Recorder()
+    status = np.full(n, "running", dtype=object)
+    length = np.full(n, scenario.n_control)
+    active = np.ones(n, bool)
+    dt = scenario.cfg.sim.control_dt_s
+    for k in range(scenario.n_control):
+        t = k * dt
+        obs = scenario.observe(k, state, draws, sensordata)
+        ref = scenario.reference(t, draws)
+        cmd = controller(t, obs, ref)
+        recorder.add(_sample(scenario, k, np.full(n, t), time_now, state, sensordata, obs, ref, cmd,
+                             controller.diagnostics(), draws))
+        ctrl[active] = cmd[active]
+        ids = None if active.all() else np.flatnonzero(active)
+        for _ in range(scenario.n_sub):
+            wrench = scenario.wrench(time_now.copy(), k, state, draws)
+            xfrc[active, bid] = wrench[active]
+            batch.step(ids=ids)
+        contact = scenario.contact(sensordata)
+        scenario.update_mission((k + 1) * dt, contact, draws)
+        now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= scenario.n_control)
+        ended = active & (now != "running")
+        status[ended] = now[ended]
+        length[ended] = k + 1
+        active &= ~ended
+        if on_step is not None:
+            on_step(k)
+        if not active.any():
+            break
+    return [TrialResult(int(seeds[i]), str(status[i]), recorder.trial(i, int(length[i])),
+                        episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])))
+            for i in range(n)]

@@ -1,0 +1,200 @@
+"""Monte Carlo controller comparisons: trials in lock-step batches, tables, figures, JSON.
+
+Trial i of every controller uses seed S + i (common random numbers: the same disturbances,
+noise and model perturbation for each controller, so comparisons are paired).  Each batch of
+trials runs in a worker process; its trajectories are written as it finishes, and a batch
+that raises is retried one trial at a time, so one bad trial never loses the others.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import traceback
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mjctl import metrics, trajectory
+from mjctl.runner import run_batch
+
+OK_STATUS = "completed"
+FULL_LENGTH = ("completed", "time_limit")
+
+
+@dataclass
+class TrialRecord:
+    """One trial's outcome: status, samples, metrics per error channel, trajectory path."""
+
+    controller: str
+    seed: int
+    status: str
+    length: int = 0
+    metrics: dict[str, dict[str, float]] = field(default_factory=dict)
+    path: str = ""
+    error: str = ""
+
+
+def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: list[int], out_dir: str,
+         nthread: int) -> list[TrialRecord]:
+    """Run ``seeds`` of one controller as one batch (top level: picklable for workers)."""
+    from mjctl.controllers import make
+    from mjctl.tasks import registry
+
+    entry = registry.entry(task)
+    cfg = registry.config(task, overrides)
+
+    def batch(chunk: list[int]) -> list[TrialRecord]:
+        scenario = entry.scenario(cfg)
+        ctrl = make(controller, scenario.params, cfg.sim.control_dt_s, gains)
+        records = []
+        for res in run_batch(scenario, ctrl, chunk, task_name=task, nthread=nthread):
+            a = res.arrays
+            m = {ch: metrics.tracking_metrics(a["time"], a[f"err/{ch}"]) for ch in scenario.error_channels} \
+                if res.length >= 2 else {}
+            path = Path(out_dir) / controller / f"trial_{res.seed:05d}.npz"
+            trajectory.save(path, a, res.meta)
+            records.append(TrialRecord(controller, res.seed, res.status, res.length, m, str(path)))
+        return records
+
+    try:
+        return batch(seeds)
+    except Exception:
+        records = []
+        for s in seeds:  # isolate the trial that fails
+            try:
+                records += batch([s])
+            except Exception as exc:
+                msg = f"{type(exc).__name__}: {exc}".splitlines()[0]
+                records.append(TrialRecord(controller, s, "error", error=msg or traceback.format_exc(limit=1)))
+        return records
+
+
+def compare(task: str, controllers: list[str], trials: int, seed: int = 0, workers: int = 1,
+            out_dir: str | Path = "out/study", overrides: list[str] | None = None,
+            gains: dict | None = None, batch_size: int = 50, progress: bool = True) -> dict:
+    """Run the study; write metrics.csv, summary.json, table.md and figures; return the summary.
+
+    The summary follows the ``--json`` contract: {"task", "trials", "seed", "results":
+    {controller: {"failed": int, "metrics": {channel: {metric: {"mean", "std"}}}}}}; metrics
+    are over the trials that ran the whole episode ("completed" or "time_limit"), "failed"
+    counts every trial that did not complete the perch (crashed, diverged, time limit, error).
+    """
+    from mjctl.controllers import CONTROLLERS
+    from mjctl.tasks import registry
+
+    if trials < 1:
+        raise ValueError(f"--trials must be >= 1, got {trials}")
+    if workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {workers}")
+    for c in controllers:
+        CONTROLLERS.get(c)
+    overrides = list(overrides or [])
+    registry.config(task, overrides)  # validate before spawning anything
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    seeds = [seed + i for i in range(trials)]
+    chunks = [seeds[i:i + batch_size] for i in range(0, trials, batch_size)]
+    jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 else 0) for c in controllers for ch in chunks]
+    records: list[TrialRecord] = []
+    bar = _progress(len(jobs), progress)
+    if workers == 1:
+        for job in jobs:
+            records += _job(*job)
+            bar.update(1)
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for recs in pool.map(_job, *zip(*jobs)):
+                records += recs
+                bar.update(1)
+    bar.close()
+    summary = summarize(task, trials, seed, controllers, records)
+    write_outputs(out, task, summary, records)
+    return summary
+
+
+def _progress(total: int, enabled: bool):
+    try:
+        from tqdm import tqdm
+
+        return tqdm(total=total, desc="batches", disable=not enabled, leave=False)
+    except ImportError:  # pragma: no cover
+        class _Null:
+            def update(self, n): ...
+            def close(self): ...
+        return _Null()
+
+
+def summarize(task: str, trials: int, seed: int, controllers: list[str], records: list[TrialRecord]) -> dict:
+    results = {}
+    for c in controllers:
+        recs = [r for r in records if r.controller == c]
+        full = [r for r in recs if r.status in FULL_LENGTH and r.metrics]
+        channels = list(full[0].metrics) if full else []
+        results[c] = {
+            "failed": sum(r.status != OK_STATUS for r in recs),
+            "status_counts": {s: sum(r.status == s for r in recs) for s in sorted({r.status for r in recs})},
+            "metrics": {ch: {m: metrics.summarize([r.metrics[ch][m] for r in full]) for m in metrics.METRICS}
+                        for ch in channels},
+        }
+    return {"task": task, "trials": trials, "seed": seed, "results": results}
+
+
+def _fmt(stat: dict | None) -> str:
+    if not stat or stat["mean"] is None:
+        return "n/a"
+    return f"{stat['mean']:.3f} ± {stat['std']:.3f}"
+
+
+def paper_table(task: str) -> dict:
+    from mjctl.tasks import registry
+
+    return getattr(registry.entry(task), "paper_metrics", None) or {}
+
+
+def tables_markdown(summary: dict, paper: dict) -> str:
+    """P4-style Tables 1 (position) and 2 (attitude): ours mean ± std, the paper's beside."""
+    lines = []
+    groups = (("Table 1: position (m)", ("x", "y", "z")), ("Table 2: attitude (rad)", ("roll", "pitch", "yaw")))
+    for title, channels in groups:
+        lines += [f"### {title}", "", "| method | ch | " + " | ".join(f"{m} ours | {m} P4" for m in metrics.METRICS) + " |",
+                  "|---|---|" + "---|---|" * len(metrics.METRICS)]
+        for c, res in summary["results"].items():
+            for ch in channels:
+                ours = res["metrics"].get(ch, {})
+                theirs = paper.get(c, {}).get(ch)
+                cells = []
+                for i, m in enumerate(metrics.METRICS):
+                    cells += [_fmt(ours.get(m)), f"{theirs[i]:.3f}" if theirs else "-"]
+                lines.append(f"| {c} | {ch} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines.append("failed trials (not perched to the end): " + ", ".join(
+        f"{c} {r['failed']}/{summary['trials']} {r['status_counts']}" for c, r in summary["results"].items()))
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(out: Path, task: str, summary: dict, records: list[TrialRecord]) -> None:
+    with open(out / "metrics.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        channels = next((list(r.metrics) for r in records if r.metrics), [])
+        w.writerow(["controller", "seed", "status", "samples"] + [f"{ch}_{m}" for ch in channels for m in metrics.METRICS] + ["error"])
+        for r in sorted(records, key=lambda r: (r.controller, r.seed)):
+            vals = [r.metrics.get(ch, {}).get(m, math.nan) for ch in channels for m in metrics.METRICS]
+            w.writerow([r.controller, r.seed, r.status, r.length] + [f"{v:.6g}" for v in vals] + [r.error])
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    (out / "trials.json").write_text(json.dumps([asdict(r) for r in records], indent=1))
+    (out / "table.md").write_text(tables_markdown(summary, paper_table(task)))
+    try:
+        from mjctl import figures
+
+        figures.study_figures(out, summary, records)
+    except Exception as exc:  # figures never cost the numbers
+        (out / "figures_error.txt").write_text(f"{type(exc).__name__}: {exc}\n")
+
+
+def default_workers() -> int:
+    return max(1, min(2, os.cpu_count() or 1))

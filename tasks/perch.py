@@ -1,0 +1,525 @@
+"""P4 perching study: staging, approach and perching against a wall, Cases I and II.
+
+The scenario logic lives in :class:`PerchScenario`, written batch-first: it samples each
+trial's disturbances and model perturbation from that trial's seed, produces the reference,
+the observation, the physical force models (drag, ground/wall effect, P4's disturbances) and
+the episode status for n trials at once.  The dm-control task (:class:`PerchTask`, n = 1)
+and the lock-step batch runner (:mod:`mjctl.runner`, n = N) both call it, so there is one
+code path and trial k of a batch equals a single episode with seed k.
+
+Phase timing and set points (P4 Case I/II text lost the numbers; ours, documented in the
+README): staging 0-4 s climbs from the floor to (0, 0, 1 m); approach 4-8 s flies to the
+stand-off where the arm tip is ``gap_m`` from the wall; perching 8-14 s flies the tip onto
+the wall and, from the first touch, brings the pitch to the perching angle (first order,
+95 % in ``pitch_ramp_s``) while the thrust presses the arm on.  Set-point changes
+are quintic ramps too.
+"""
+
+from __future__ import annotations
+
+import collections
+import tomllib
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import mujoco
+import numpy as np
+from dm_control.mujoco import action_spec as mujoco_action_spec
+from dm_control.mujoco import wrapper as dm_wrapper
+from dm_control.rl import control
+from dm_control.utils import rewards
+
+from mjctl import assets, frames
+from mjctl.physics import FlightPhysics
+from mjctl.aero.rotor import RotorGeometry, rotor_induced_drag, surface_effect
+from mjctl.config import ConfigError
+
+SCENE = ("scenes", "perch_wall.xml")
+VEHICLE_PARAMS = ("quadrotor", "params.toml")
+
+STATUS_RUNNING = "running"
+STATUS_COMPLETED = "completed"  # time limit reached with the arm tip on the wall
+STATUS_TIME_LIMIT = "time_limit"  # time limit reached without being perched
+STATUS_CRASHED = "crashed"  # airframe (not the arm tip) touched the wall or the floor
+STATUS_DIVERGED = "diverged"  # non-finite or runaway state, or MuJoCo reset an unstable step
+STATUSES = (STATUS_RUNNING, STATUS_COMPLETED, STATUS_TIME_LIMIT, STATUS_CRASHED, STATUS_DIVERGED)
+
+ERROR_CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
+
+# In the perching phase the x set point lies this far past the touch point, so that a law
+# without integral action still reaches the wall against P4's disturbance offsets.
+PRESS_DEPTH_M = 0.05
+
+
+@dataclass(frozen=True)
+class WallConfig:
+    """The perching surface."""
+
+    distance_m: float = 1.5  # horizontal distance from the start point to the wall face at perch altitude
+    inclination_deg: float = 90.0  # face angle from the floor on the approach side; 90 vertical, < 90 leans away
+    friction: float = 1.0  # sliding friction of the wall (the arm tip is rubber, 1.0)
+
+
+@dataclass(frozen=True)
+class PerchConfig:
+    """Phase timing and set points."""
+
+    altitude_m: float = 1.0
+    angle_deg: float = 25.0  # desired perching pitch (positive = nose down, thrust toward the wall)
+    gap_m: float = 0.02  # arm-tip clearance to the wall at the end of the approach
+    staging_end_s: float = 4.0
+    approach_end_s: float = 8.0
+    duration_s: float = 14.0
+    pitch_ramp_s: float = 1.5
+    climb_ramp_s: float = 2.5  # set-point changes are C2 quintic ramps, not steps
+    approach_ramp_s: float = 3.0
+
+
+@dataclass(frozen=True)
+class DisturbanceConfig:
+    """P4's disturbances, in the acceleration units of P4 Eq. (3): m/s^2 and rad/s^2.
+
+    d_j(t) = a_j sin(w_j t + phase_j) + offset_j with random phase and offset per trial; the
+    translational ones act as world forces m_true * d, the rotational ones as body torques
+    J_true * d.  Case II adds white Gaussian noise (std ``noise_std``, held one control period)
+    and inertia uncertainty J_true = J (1 + u), u ~ U(-r, r) per axis.
+    """
+
+    enabled: bool = True
+    translational_amp: float = 0.5
+    rotational_amp: float = 5.0
+    translational_offset: float = 0.1  # bound of the uniform constant offset
+    rotational_offset: float = 0.5
+    frequencies: tuple = (0.5, 0.6, 0.4, 1.0, 1.2, 0.8)  # rad/s for x, y, z, roll, pitch, yaw
+    noise_std: float = 0.0
+    inertia_uncertainty: float = 0.0
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """Observation noise (the truth is never noisy): white Gaussian, per control sample."""
+
+    position_std_m: float = 0.0
+    velocity_std_mps: float = 0.0
+    attitude_std_rad: float = 0.0
+    rate_std_radps: float = 0.0
+
+
+@dataclass(frozen=True)
+class AeroConfig:
+    drag: bool = True
+    surface_effect: bool = True
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    # 500 Hz, the Crazyflie firmware's attitude rate.  P4's experiment samples at 100 Hz, but its
+    # simulation rate is lost; at 100 Hz the finite-time laws' sampled limit cycle on this
+    # vehicle's motor lag reaches tenths of a radian (README, "Control rate").
+    control_dt_s: float = 0.002
+    physics_dt_s: float = 0.001
+
+
+@dataclass(frozen=True)
+class PerchTaskConfig:
+    """Everything a perching episode depends on; ``--set section.key=value`` overrides it."""
+
+    wall: WallConfig = field(default_factory=WallConfig)
+    perch: PerchConfig = field(default_factory=PerchConfig)
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    sensor: SensorConfig = field(default_factory=SensorConfig)
+    aero: AeroConfig = field(default_factory=AeroConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+
+    def validate(self) -> None:
+        if not 30.0 <= self.wall.inclination_deg <= 90.0:
+            raise ConfigError(f"wall.inclination_deg={self.wall.inclination_deg}: expected 30..90 (90 = vertical)")
+        if not 0.0 <= self.perch.angle_deg <= 90.0:
+            raise ConfigError(f"perch.angle_deg={self.perch.angle_deg}: expected 0..90")
+        if self.wall.distance_m < 0.5:
+            raise ConfigError(f"wall.distance_m={self.wall.distance_m}: expected >= 0.5 m")
+        p = self.perch
+        if not 0 < p.staging_end_s < p.approach_end_s < p.duration_s:
+            raise ConfigError("perch: expected 0 < staging_end_s < approach_end_s < duration_s")
+        ratio = self.sim.control_dt_s / self.sim.physics_dt_s
+        if self.sim.physics_dt_s <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ConfigError("sim.control_dt_s must be a positive whole multiple of sim.physics_dt_s")
+
+
+def default_case1() -> PerchTaskConfig:
+    """P4 Case I: bounded time-varying disturbances, exact sensing, nominal inertia."""
+    return PerchTaskConfig()
+
+
+def default_case2() -> PerchTaskConfig:
+    """P4 Case II: Case I plus Gaussian noise on the disturbances, sensor noise, inertia +-20 %."""
+    return PerchTaskConfig(
+        disturbance=DisturbanceConfig(noise_std=0.01, inertia_uncertainty=0.2),
+        sensor=SensorConfig(position_std_m=0.002, velocity_std_mps=0.01, attitude_std_rad=0.003,
+                            rate_std_radps=0.02),
+    )
+
+
+def load_vehicle_params() -> dict:
+    """The quadrotor's params.toml (nominal values a controller may know)."""
+    with open(assets.path(*VEHICLE_PARAMS), "rb") as f:
+        return tomllib.load(f)
+
+
+def quintic_ramp(t: np.ndarray | float, duration: float) -> np.ndarray:
+    """0 -> 1 with zero slope and curvature at both ends (C2), over ``duration`` s."""
+    s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+class PerchScenario:
+    """Batch-first perching scenario for one config (see the module docstring)."""
+
+    error_channels = ERROR_CHANNELS
+
+    def __init__(self, cfg: PerchTaskConfig):
+        cfg.validate()
+        self.cfg = cfg
+        self.params = load_vehicle_params()
+        r = self.params["rotors"]
+        self.rotors = RotorGeometry(
+            positions_body=np.asarray(r["positions_m"], float),
+            radius=float(r["radius_m"]),
+            kf=float(r["kf_n_per_rads2"]),
+            drag_xy=float(self.params["drag"]["k_xy"]),
+            drag_z=float(self.params["drag"]["k_z"]),
+        )
+        self.tip_body = np.asarray(self.params["arm"]["tip_body_m"], float)
+        self.tip_radius = float(self.params["arm"]["tip_radius_m"])
+        self.tip_half_length = 0.5 * float(self.params["arm"]["tip_length_m"])
+        self.n_sub = int(round(cfg.sim.control_dt_s / cfg.sim.physics_dt_s))
+        self.n_control = int(round(cfg.perch.duration_s / cfg.sim.control_dt_s))
+        inc = np.deg2rad(cfg.wall.inclination_deg)
+        self.wall_normal = np.array([-np.sin(inc), 0.0, np.cos(inc)])  # toward the vehicle
+        self.wall_point = np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])
+        self.x_approach = self._com_x_touching(0.0, self.tip_radius + cfg.perch.gap_m)
+        self.x_touch = self._com_x_touching(0.0, self.tip_radius - PRESS_DEPTH_M)
+        self.x_perch = self._com_x_touching(np.deg2rad(cfg.perch.angle_deg), self.tip_radius)
+
+    # ---------------------------------------------------------------- the model
+    @cached_property
+    def spec_xml(self) -> str:
+        """The compiled scene's MJCF (wall placed and tilted), for trajectory files."""
+        spec, _ = self._build()
+        return spec.to_xml()
+
+    def _build(self) -> tuple[mujoco.MjSpec, mujoco.MjModel]:
+        spec = mujoco.MjSpec.from_file(str(assets.path(*SCENE)))
+        spec.option.timestep = self.cfg.sim.physics_dt_s
+        wall = spec.geom("wall")
+        half_thickness = wall.size[0]
+        rho = np.pi / 2 - np.deg2rad(self.cfg.wall.inclination_deg)  # rotation about +y
+        wall.pos = self.wall_point - half_thickness * self.wall_normal
+        wall.quat = [np.cos(rho / 2), 0.0, np.sin(rho / 2), 0.0]
+        wall.friction[0] = self.cfg.wall.friction
+        return spec, spec.compile()
+
+    def build_model(self) -> mujoco.MjModel:
+        """Compile the scene for this config (wall distance and inclination via MjSpec)."""
+        _, model = self._build()
+        self.body_id = model.body("quadrotor").id
+        self.inertia_nominal_model = model.body_inertia[self.body_id].copy()
+        self.mass_true = float(model.body_subtreemass[self.body_id])
+        s = {name: (model.sensor(name).adr[0], model.sensor(name).dim[0])
+             for name in ("tip_wall", "body_wall", "body_floor", "gyro", "accelerometer")}
+        self.sensor_slices = {k: slice(a, a + d) for k, (a, d) in s.items()}
+        return model
+
+    def _com_x_touching(self, pitch: float, clearance: float) -> float:
+        """CoM x at perch altitude where the arm tip is ``clearance`` from the wall plane."""
+        r = frames.euler_zyx_to_rotmat(np.array([[0.0, pitch, 0.0]]))[0]
+        tip = r @ self.tip_body
+        n, w = self.wall_normal, self.wall_point
+        # n . (p + tip - w) = clearance with p = (x, 0, altitude)
+        return float((clearance + n @ w - n[2] * self.cfg.perch.altitude_m - n @ tip) / n[0])
+
+    # ---------------------------------------------------------------- per-trial draws
+    def sample(self, seeds: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-trial random draws, each from its own stream of that trial's seed.
+
+        Streams (SeedSequence(seed).spawn): 0 disturbance phases/offsets, 1 disturbance noise,
+        2 sensor noise, 3 model perturbation; adding a source never shifts another.  The dict
+        also carries the run's mission state (``touch_time``), so it is per run, not shared.
+        """
+        cfg = self.cfg
+        seeds = np.asarray(seeds, dtype=np.int64)
+        n = seeds.shape[0]
+        phase = np.zeros((n, 6))
+        offset = np.zeros((n, 6))
+        noise = np.zeros((n, self.n_control + 1, 6))
+        sensor = np.zeros((n, self.n_control + 1, 12))
+        inertia_scale = np.ones((n, 3))
+        sens = cfg.sensor
+        sensor_std = np.repeat([sens.position_std_m, sens.velocity_std_mps, sens.attitude_std_rad,
+                                sens.rate_std_radps], 3)
+        dist = cfg.disturbance
+        offset_bound = np.repeat([dist.translational_offset, dist.rotational_offset], 3)
+        for i, seed in enumerate(seeds):
+            streams = [np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(4)]
+            phase[i] = streams[0].uniform(0.0, 2 * np.pi, 6)
+            offset[i] = streams[0].uniform(-1.0, 1.0, 6) * offset_bound
+            noise[i] = streams[1].standard_normal((self.n_control + 1, 6)) * dist.noise_std
+            sensor[i] = streams[2].standard_normal((self.n_control + 1, 12)) * sensor_std
+            inertia_scale[i] = 1.0 + streams[3].uniform(-1.0, 1.0, 3) * dist.inertia_uncertainty
+        return {"seed": seeds, "phase": phase, "offset": offset, "noise": noise, "sensor": sensor,
+                "inertia_true": inertia_scale * self.inertia_nominal_model[None, :],
+                "touch_time": np.full(n, np.nan)}
+
+    def initial_qpos(self, n: int) -> np.ndarray:
+        """Resting on the legs on the floor at the origin, level (P4: start on the ground)."""
+        q = np.zeros((n, 7))
+        q[:, 2] = 0.0319
+        q[:, 3] = 1.0
+        return q
+
+    # ---------------------------------------------------------------- signals
+    def phase_index(self, t: float) -> int:
+        p = self.cfg.perch
+        return 0 if t < p.staging_end_s else (1 if t < p.approach_end_s else 2)
+
+    def reference(self, t: float, draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Task reference at time t, (n, k) arrays.
+
+        Staging climbs to the perch altitude, approach flies to the stand-off, and perching
+        first flies the arm tip onto the wall (x set PRESS_DEPTH_M past the touch point, level); from
+        the first touch of each trial (``draws["touch_time"]``) the pitch ramps to the perching
+        angle and ``perching`` = 1 hands the translational loops over to the wall.
+        """
+        p = self.cfg.perch
+        n = draws["touch_time"].shape[0]
+        phase = self.phase_index(t)
+        z0 = self.initial_qpos(1)[0, 2]
+        z = z0 + (p.altitude_m - z0) * float(quintic_ramp(t, p.climb_ramp_s))
+        x = np.zeros(n)
+        if phase >= 1:
+            x[:] = self.x_approach * float(quintic_ramp(t - p.staging_end_s, p.approach_ramp_s))
+        touched = np.isfinite(draws["touch_time"])
+        if phase == 2:
+            x[:] = np.where(touched, self.x_perch, self.x_touch)
+        since = np.where(touched, t - draws["touch_time"], 0.0)
+        # first-order approach (time constant pitch_ramp_s / 3): it tilts the thrust toward the
+        # wall at once, so the arm is pressed on from the first touch instead of drifting off
+        pitch = np.where(touched, np.deg2rad(p.angle_deg) * -np.expm1(-3.0 * since / p.pitch_ramp_s), 0.0)
+        pos = np.stack([x, np.zeros(n), np.full(n, z)], axis=1)
+        return {"position": pos, "yaw": np.zeros((n, 1)), "pitch": pitch[:, None],
+                "perching": touched[:, None].astype(float)}
+
+    def update_mission(self, t: float, contact: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> None:
+        """Latch each trial's first arm-tip contact in the perching phase (its touch time)."""
+        if self.phase_index(t) == 2:
+            new = ~np.isfinite(draws["touch_time"]) & contact["arm_contact"][:, 0]
+            draws["touch_time"][new] = t
+
+    def disturbance(self, t: np.ndarray, k: int, draws: dict[str, np.ndarray]) -> np.ndarray:
+        """P4 disturbance accelerations (n, 6): m/s^2 (x, y, z world), rad/s^2 (body axes)."""
+        dist = self.cfg.disturbance
+        if not dist.enabled:
+            return np.zeros_like(draws["phase"])
+        amp = np.repeat([dist.translational_amp, dist.rotational_amp], 3)
+        w = np.asarray(dist.frequencies, float)
+        t = np.asarray(t, float).reshape(-1, 1)
+        return amp * np.sin(w * t + draws["phase"]) + draws["offset"] + draws["noise"][:, k]
+
+    def wrench(self, t: np.ndarray, k: int, state: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> np.ndarray:
+        """World wrench (n, 6) on the airframe's CoM this physics step: aero + disturbances."""
+        rot = frames.quat_to_rotmat(state["quat"])
+        thrust = state["act"]
+        total = np.zeros((rot.shape[0], 6))
+        if self.cfg.aero.drag:
+            total += rotor_induced_drag(self.rotors, rot, state["vel"], thrust)
+        if self.cfg.aero.surface_effect:
+            points = np.stack([np.zeros(3), self.wall_point])
+            normals = np.stack([np.array([0.0, 0.0, 1.0]), self.wall_normal])
+            total += surface_effect(self.rotors, state["pos"], rot, thrust, points, normals)
+        d = self.disturbance(t, k, draws)
+        total[:, :3] += self.mass_true * d[:, :3]
+        total[:, 3:] += frames.rotate(rot, draws["inertia_true"] * d[:, 3:])
+        return total
+
+    def observe(self, k: int, state: dict[str, np.ndarray], draws: dict[str, np.ndarray],
+                sensordata: np.ndarray) -> dict[str, np.ndarray]:
+        """What the autopilot sees at control sample k: the true state plus sensor noise, and
+        the arm tip's touch switch (the contact sensor's found flag)."""
+        noise = draws["sensor"][:, k]
+        rot = frames.quat_to_rotmat(state["quat"])
+        rot_obs = frames.mat_mat(rot, frames.euler_zyx_to_rotmat(noise[:, 6:9]))
+        return {
+            "position": state["pos"] + noise[:, 0:3],
+            "velocity": state["vel"] + noise[:, 3:6],
+            "quat": frames.rotmat_to_quat(rot_obs),
+            "angular_velocity": state["omega"] + noise[:, 9:12],
+            "arm_contact": self.contact(sensordata)["arm_contact"].astype(float),
+        }
+
+    def errors(self, state: dict[str, np.ndarray], ref: dict[str, np.ndarray]) -> np.ndarray:
+        """True tracking errors (n, 6): x, y, z (m) and roll, pitch, yaw (rad, body-axis
+        rotation-vector error against the reference attitude (0, ref pitch, ref yaw))."""
+        n = state["pos"].shape[0]
+        rpy_ref = np.concatenate([np.zeros((n, 1)), ref["pitch"], ref["yaw"]], axis=1)
+        att = frames.attitude_error(frames.quat_to_rotmat(state["quat"]), frames.euler_zyx_to_rotmat(rpy_ref))
+        return np.concatenate([state["pos"] - ref["position"], att], axis=1)
+
+    def tip_gap(self, state: dict[str, np.ndarray]) -> np.ndarray:
+        """Distance (n,) m from the arm tip's surface to the wall plane (< 0: penetrating).
+
+        Geometric truth, independent of MuJoCo's contact list (which flickers at the
+        0.1 mm scale of soft-contact penetration); the crossbar's two ends are checked.
+        """
+        rot = frames.quat_to_rotmat(state["quat"])
+        gaps = []
+        for dy in (-self.tip_half_length, self.tip_half_length):
+            end = state["pos"] + frames.rotate(rot, np.broadcast_to(self.tip_body + [0.0, dy, 0.0], rot.shape[:2]))
+            gaps.append(((end - self.wall_point) * self.wall_normal).sum(axis=1) - self.tip_radius)
+        return np.minimum(gaps[0], gaps[1])
+
+    def contact(self, sensordata: np.ndarray) -> dict[str, np.ndarray]:
+        """True contact channels from the scene's contact sensors."""
+        tip = sensordata[:, self.sensor_slices["tip_wall"]]
+        return {
+            "arm_contact": tip[:, 0:1] > 0.5,
+            "contact_force": tip[:, 1:4].copy(),  # contact frame: normal, tangent1, tangent2 (N)
+            "body_wall": sensordata[:, self.sensor_slices["body_wall"]] > 0.5,
+            "body_floor": sensordata[:, self.sensor_slices["body_floor"]] > 0.5,
+        }
+
+    def status(self, t: float, state: dict[str, np.ndarray], time_now: np.ndarray, contact: dict,
+               last: bool) -> np.ndarray:
+        """Per-trial status after a control period (object array of STATUS_* strings)."""
+        n = state["pos"].shape[0]
+        out = np.full(n, STATUS_RUNNING, dtype=object)
+        finite = np.isfinite(state["qpos"]).all(axis=1) & np.isfinite(state["qvel"]).all(axis=1)
+        runaway = (np.abs(state["pos"]) > 50.0).any(axis=1) | (np.abs(state["omega"]) > 200.0).any(axis=1)
+        # MuJoCo resets an unstable simulation to its initial state: its clock jumps back
+        reset = np.abs(time_now - t) > 0.5 * self.cfg.sim.physics_dt_s
+        crashed = contact["body_wall"][:, 0] | contact["body_floor"][:, 0]
+        if last:
+            out[:] = np.where(contact["arm_contact"][:, 0], STATUS_COMPLETED, STATUS_TIME_LIMIT)
+        out[crashed] = STATUS_CRASHED
+        out[~finite | runaway | reset] = STATUS_DIVERGED
+        return out
+
+    @staticmethod
+    def state_views(qpos: np.ndarray, qvel: np.ndarray, act: np.ndarray) -> dict[str, np.ndarray]:
+        """Named views of the free-joint state (n, ...): world pos/vel, quat, body rates."""
+        return {"qpos": qpos, "qvel": qvel, "pos": qpos[:, 0:3], "quat": qpos[:, 3:7],
+                "vel": qvel[:, 0:3], "omega": qvel[:, 3:6], "act": act[:, 0:4]}
+
+
+
+class PerchTask(control.Task):
+    """dm-control task over :class:`PerchScenario` with n = 1.
+
+    Action: the four rotor thrust commands, N (actuator ctrlrange).  Episode i of a task built
+    with ``seed`` S uses seed S + i.  ``self.status`` is the last episode's exit status.
+    """
+
+    def __init__(self, scenario: PerchScenario, seed: int = 0):
+        self.scenario = scenario
+        self.seed = int(seed)
+        self.episode = -1
+        self.status = STATUS_RUNNING
+        self.k = 0
+        self.draws: dict[str, np.ndarray] = {}
+
+    # dm_control.rl.control.Task API -------------------------------------------------
+    def initialize_episode(self, physics: FlightPhysics) -> None:
+        sc = self.scenario
+        self.episode += 1
+        self.draws = sc.sample(np.array([self.seed + self.episode]))
+        physics.model.body_inertia[sc.body_id] = self.draws["inertia_true"][0]
+        mujoco.mj_setConst(physics.model.ptr, physics.data.ptr)
+        mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
+        physics.data.qpos[:] = sc.initial_qpos(1)[0]
+        physics.force_hook = self._apply_forces
+        self.k = 0
+        self.status = STATUS_RUNNING
+
+    def _state(self, physics) -> dict[str, np.ndarray]:
+        d = physics.data
+        return self.scenario.state_views(d.qpos[None], d.qvel[None], d.act[None])
+
+    def _apply_forces(self, physics) -> None:
+        d = physics.data
+        wrench = self.scenario.wrench(np.array([d.time]), self.k, self._state(physics), self.draws)
+        d.xfrc_applied[self.scenario.body_id] = wrench[0]
+
+    def before_step(self, action, physics) -> None:
+        physics.set_control(np.asarray(action, float))
+
+    def after_step(self, physics) -> None:
+        self.k += 1
+        sc = self.scenario
+        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, sc.contact(physics.data.sensordata[None]), self.draws)
+
+    def action_spec(self, physics):
+        return mujoco_action_spec(physics)
+
+    def observation_dict(self, physics) -> dict[str, np.ndarray]:
+        """The observation with its batch axis (1, k), as the controllers take it."""
+        sc = self.scenario
+        obs = sc.observe(self.k, self._state(physics), self.draws, physics.data.sensordata[None])
+        ref = sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws)
+        return {**obs, **{"ref_" + key: v for key, v in ref.items()}, "time": np.array([[physics.data.time]])}
+
+    def get_observation(self, physics):
+        return collections.OrderedDict((k, np.array(v[0], float)) for k, v in self.observation_dict(physics).items())
+
+    def get_reward(self, physics) -> float:
+        sc = self.scenario
+        err = sc.errors(self._state(physics), sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))[0]
+        pos = rewards.tolerance(float(np.linalg.norm(err[:3])), bounds=(0.0, 0.02), margin=0.5)
+        att = rewards.tolerance(float(np.linalg.norm(err[3:])), bounds=(0.0, 0.02), margin=0.5)
+        return float(pos * att)
+
+    def get_termination(self, physics):
+        sc = self.scenario
+        t = self.k * sc.cfg.sim.control_dt_s
+        contact = sc.contact(physics.data.sensordata[None])
+        status = sc.status(t, self._state(physics), np.array([physics.data.time]), contact,
+                           last=self.k >= sc.n_control)[0]
+        self.status = status
+        if status == STATUS_RUNNING:
+            return None
+        return 1.0 if status in (STATUS_COMPLETED, STATUS_TIME_LIMIT) else 0.0
+
+
+def split_observation(obs: dict[str, np.ndarray]) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """(obs, ref) for a controller from a task observation (batched (n, k) arrays)."""
+    state = {k: v for k, v in obs.items() if not k.startswith("ref_") and k != "time"}
+    ref = {k[4:]: v for k, v in obs.items() if k.startswith("ref_")}
+    return state, ref
+
+
+def make_environment(cfg: PerchTaskConfig, seed: int = 0) -> control.Environment:
+    """A dm-control Environment for ``cfg`` (FlightPhysics, plain mj_step stepping)."""
+    scenario = PerchScenario(cfg)
+    physics = FlightPhysics.from_model(dm_wrapper.MjModel(scenario.build_model()))
+    task = PerchTask(scenario, seed=seed)
+    return control.Environment(physics, task, n_sub_steps=scenario.n_sub, legacy_step=False,
+                               time_limit=float("inf"))
+
+
+# P4 Tables 1 and 2 (Case II comparison, 100 Monte Carlo trials), as printed.
+PAPER_METRICS_P4: dict[str, dict[str, tuple[float, float, float, float, float]]] = {
+    # controller: channel: (IAE, ISE, ITAE, MSE, RMSE)
+    "socc": {"x": (1.802, 0.163, 1.153, 0.097, 0.193), "y": (1.583, 0.291, 0.985, 0.098, 0.140),
+             "z": (2.316, 1.928, 0.891, 0.019, 0.297), "roll": (1.217, 0.110, 1.912, 0.064, 0.233),
+             "pitch": (1.365, 0.201, 1.927, 0.092, 0.317), "yaw": (1.113, 0.304, 1.925, 0.091, 0.443)},
+    "stsmc": {"x": (0.209, 0.120, 1.711, 0.011, 0.093), "y": (0.516, 0.512, 0.672, 0.013, 0.130),
+              "z": (0.991, 0.981, 0.981, 0.073, 0.519), "roll": (0.291, 0.090, 1.761, 0.011, 0.104),
+              "pitch": (0.293, 0.092, 1.982, 0.008, 0.088), "yaw": (0.391, 0.131, 0.931, 0.009, 0.097)},
+    "tsmc": {"x": (0.418, 0.104, 1.095, 0.019, 0.093), "y": (0.564, 0.542, 0.451, 0.013, 0.131),
+             "z": (1.714, 1.136, 1.052, 0.193, 0.528), "roll": (0.311, 0.092, 1.602, 0.010, 0.092),
+             "pitch": (0.493, 0.091, 1.495, 0.008, 0.085), "yaw": (0.695, 0.109, 0.927, 0.009, 0.082)},
+    "apid": {"x": (0.901, 0.084, 2.112, 0.018, 0.123), "y": (0.886, 0.712, 0.985, 0.098, 0.140),
+             "z": (1.244, 1.311, 0.891, 0.192, 0.264), "roll": (1.061, 0.081, 1.392, 0.010, 0.023),
+             "pitch": (0.913, 0.110, 1.991, 0.012, 0.076), "yaw": (0.811, 0.081, 1.211, 0.010, 0.074)},
+    "asocc": {"x": (0.209, 0.037, 0.979, 0.011, 0.043), "y": (0.497, 0.177, 0.296, 0.009, 0.094),
+              "z": (0.899, 0.647, 0.585, 0.032, 0.180), "roll": (0.232, 0.010, 0.991, 0.001, 0.023),
+              "pitch": (0.211, 0.021, 1.461, 0.001, 0.033), "yaw": (0.320, 0.044, 0.319, 0.002, 0.047)},
+}

@@ -1,0 +1,18 @@
+"""Shared fixtures: short perching episodes keep the suite quick."""
+
+import numpy as np
+import pytest
+
+# a 3 s perching episode: staging 1 s, approach 1 s, perching 1 s (for equality tests)
+SHORT = ["perch.staging_end_s=1.0", "perch.approach_end_s=2.0", "perch.duration_s=3.0",
+         "perch.climb_ramp_s=0.8", "perch.approach_ramp_s=0.8"]
+
+
+@pytest.fixture
+def short_overrides():
+    return list(SHORT)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(1234)
