@@ -6,7 +6,7 @@
     desired roll/pitch from (v_x, v_y) and yaw; in the perching phase the pitch comes from the
     reference and the translational loops hand over to the wall
     attitude laws on the body-axis rotation-vector error  ->  angular accelerations
-    torques     tau = J v_att + omega x J omega
+    torques     tau = J v_att + omega x J omega   (pitch inertia about the arm tip while perched)
     mixing      rotor thrusts from (u1, tau) by the inverse allocation, attitude first
 
 Euler-angle attitude laws (P4 Eqs. 25-27) meet gimbal lock at pitch 90 deg, which perching
@@ -23,6 +23,7 @@ from .laws import ChannelLaw
 from mjctl import frames
 
 COS_FLOOR = float(np.cos(np.deg2rad(75.0)))
+CONTACT_FILTER_S = 0.05
 TILT_MAX = np.deg2rad(35.0)
 
 
@@ -43,14 +44,16 @@ class NominalQuadrotor:
         self.allocation_inv = np.linalg.inv(self.allocation)
         tip = np.asarray(params["arm"]["tip_body_m"], float)
         self.tip_slope = float(tip[2] / tip[0])  # z_t / x_t of the arm tip
+        self.inertia_pivot = self.inertia + np.array([0.0, self.mass * (tip[0] ** 2 + tip[2] ** 2), 0.0])
 
 
 class QuadrotorCascade:
     """Controller: ``__call__(t, obs, ref) -> rotor thrusts (n, 4) N``; see the module doc.
 
     ``obs``: position (n,3) m world, velocity (n,3) m/s world, quat (n,4) wxyz body-to-world,
-    angular_velocity (n,3) rad/s body, optionally arm_contact (n,1) 0/1 (the arm's touch switch).  ``ref``: position (n,3), yaw (n,1), pitch (n,1) rad,
-    perching (n,1) 0/1.
+    angular_velocity (n,3) rad/s body, optionally arm_contact (n,1) 0/1 (the arm's touch switch).
+    ``ref``: position, velocity, acceleration (n,3); yaw, pitch, pitch_rate, pitch_acc (n,1) rad,
+    rad/s, rad/s^2; perching (n,1) 0/1.
     """
 
     def __init__(self, name: str, position_law: ChannelLaw, attitude_law: ChannelLaw, params: dict, dt: float):
@@ -64,6 +67,7 @@ class QuadrotorCascade:
 
     def reset(self, n: int = 1) -> None:
         self.n = n
+        self.contact = np.zeros(n)
         self.position_law.reset(n)
         self.attitude_law.reset(n)
         self._diag = {}
@@ -75,19 +79,27 @@ class QuadrotorCascade:
         rot = frames.quat_to_rotmat(obs["quat"])
         rpy = frames.rotmat_to_euler_zyx(rot)
 
-        # translational channels (set-point tracking: reference rate 0)
+        # translational channels: error dynamics e'' = v + d with the reference's acceleration
+        # fed forward (P4 Eq. 4)
         e_pos = obs["position"] - ref["position"]
-        v_pos = self.position_law(e_pos, obs["velocity"])
+        v_pos = self.position_law(e_pos, obs["velocity"] - ref["velocity"]) + ref["acceleration"]
         lim = nom.g * np.tan(TILT_MAX)
         v_pos = np.clip(v_pos, [-lim, -lim, -0.6 * nom.g], [lim, lim, 0.9 * nom.g])
-        # perching: the wall holds the position (static friction makes it uncontrollable, and
-        # a law would wind up against it), so the translational loops hand over: x and y for
-        # the whole perch, z while the arm touches (a bounce off the wall must not climb)
-        touching = obs["arm_contact"][:, 0] > 0.5 if "arm_contact" in obs else np.zeros(n, bool)
-        hold = np.zeros((n, 3), bool)
-        hold[:, 0:2] = perching[:, None]
-        hold[:, 2] = perching & touching
-        v_pos = np.where(hold, 0.0, v_pos)
+        # perching: the wall holds x and y (static friction makes them uncontrollable, and a
+        # law would wind up against it), so those loops hand over
+        # contact confidence: the touch switch low-passed (CONTACT_FILTER_S), so a flicker of
+        # the switch never toggles the models below
+        switch = obs["arm_contact"][:, 0] if "arm_contact" in obs else np.zeros(n)
+        a = self.dt / (CONTACT_FILTER_S + self.dt)
+        self.contact = np.where(perching, self.contact + a * (switch - self.contact), 0.0)
+        pinned = self.contact > 0.5
+        off = np.zeros((n, 3), bool)
+        off[:, 0:2] = perching[:, None]
+        v_pos = np.where(off, 0.0, v_pos)
+        # z stays on as a correction of the perching thrust (a bounce must not climb, and a
+        # creep up the wall is pushed back), but its internal states freeze while pinned
+        hold = off.copy()
+        hold[:, 2] = perching & pinned
         tilt = np.maximum(np.cos(rpy[:, 0]) * np.cos(rpy[:, 1]), COS_FLOOR)
         u1 = nom.mass * (nom.g + v_pos[:, 2]) / tilt
         # perching: against the wall the vehicle pivots about the arm tip, so the thrust is the
@@ -102,7 +114,7 @@ class QuadrotorCascade:
         # laws' observers must integrate (the commanded one leads it by the attitude loop's lag)
         v_realized = (u1 / nom.mass)[:, None] * rot[:, :, 2]
         v_realized[:, 2] -= nom.g
-        self.position_law.advance(v_realized, ~hold)
+        self.position_law.advance(v_realized - ref["acceleration"], ~hold)  # realized e
         yaw_d = ref["yaw"][:, 0]
         ux = nom.mass * v_pos[:, 0] / u1
         uy = nom.mass * v_pos[:, 1] / u1
@@ -115,10 +127,19 @@ class QuadrotorCascade:
         # rotational channels
         e_att = frames.attitude_error(rot, frames.euler_zyx_to_rotmat(rpy_d))
         omega = obs["angular_velocity"]
-        v_att = self.attitude_law(e_att, omega)
-        self.attitude_law.advance(v_att, np.ones((n, 3), bool))
+        # the perching pitch reference moves: its rate and acceleration about body y
+        omega_d = np.zeros((n, 3))
+        omega_d[:, 1] = np.where(perching, ref["pitch_rate"][:, 0], 0.0)
+        v_law = self.attitude_law(e_att, omega - omega_d)
+        self.attitude_law.advance(v_law, np.ones((n, 3), bool))  # error dynamics: e'' = v_law + d
+        v_att = v_law.copy()
+        v_att[:, 1] += np.where(perching, ref["pitch_acc"][:, 0], 0.0)
         j = nom.inertia
-        tau = j * v_att + np.cross(omega, j * omega)
+        # with the arm on the wall the vehicle pitches about the tip's contact line, so the
+        # pitch inertia the torque acts on is J_yy + m |r_tip|^2 (about 12x J_yy here),
+        # blended in with the contact confidence
+        j_eff = j + self.contact[:, None] * (nom.inertia_pivot - j)
+        tau = j_eff * v_att + np.cross(omega, j * omega)
 
         thrusts = self.mix(u1, tau)
         self._diag = {"virtual_input": np.concatenate([v_pos, v_att], axis=1), "thrust": u1[:, None],

@@ -46,8 +46,8 @@ STATUSES = (STATUS_RUNNING, STATUS_COMPLETED, STATUS_TIME_LIMIT, STATUS_CRASHED,
 
 ERROR_CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 
-# In the perching phase the x set point lies this far past the touch point, so that a law
-# without integral action still reaches the wall against P4's disturbance offsets.
+# In the perching phase the x set point creeps up to this far past the touch point, so that a
+# law without integral action still reaches the wall against P4's disturbance offsets.
 PRESS_DEPTH_M = 0.05
 
 
@@ -72,6 +72,7 @@ class PerchConfig:
     duration_s: float = 14.0
     pitch_ramp_s: float = 1.5
     climb_ramp_s: float = 2.5  # set-point changes are C2 quintic ramps, not steps
+    touch_speed_mps: float = 0.05  # creep speed toward the wall until the arm touches
     approach_ramp_s: float = 3.0
 
 
@@ -166,10 +167,15 @@ def load_vehicle_params() -> dict:
         return tomllib.load(f)
 
 
-def quintic_ramp(t: np.ndarray | float, duration: float) -> np.ndarray:
-    """0 -> 1 with zero slope and curvature at both ends (C2), over ``duration`` s."""
-    s = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+def quintic_ramp(t: float, duration: float) -> tuple[float, float, float]:
+    """0 -> 1 over ``duration`` s with zero slope and curvature at both ends (C2), and its
+    first and second time derivatives (1/s, 1/s^2)."""
+    s = min(max(float(t) / duration, 0.0), 1.0)
+    inside = 0.0 < float(t) < duration
+    value = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+    rate = 30.0 * s * s * (1.0 - s) ** 2 / duration if inside else 0.0
+    acc = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / duration**2 if inside else 0.0
+    return value, rate, acc
 
 
 class PerchScenario:
@@ -283,30 +289,42 @@ class PerchScenario:
         return 0 if t < p.staging_end_s else (1 if t < p.approach_end_s else 2)
 
     def reference(self, t: float, draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """Task reference at time t, (n, k) arrays.
+        """Task reference at time t, (n, k) arrays, with its first two time derivatives.
 
         Staging climbs to the perch altitude, approach flies to the stand-off, and perching
-        first flies the arm tip onto the wall (x set PRESS_DEPTH_M past the touch point, level); from
-        the first touch of each trial (``draws["touch_time"]``) the pitch ramps to the perching
-        angle and ``perching`` = 1 hands the translational loops over to the wall.
+        first flies the arm tip onto the wall (x set PRESS_DEPTH_M past the touch point,
+        level, creeping at ``touch_speed_mps``); from the first touch of each trial (``draws["touch_time"]``) the pitch goes to
+        the perching angle and ``perching`` = 1 hands the translational loops over to the wall.
+        Keys: position, velocity, acceleration (n, 3); yaw, pitch, pitch_rate, pitch_acc,
+        perching (n, 1).
         """
         p = self.cfg.perch
         n = draws["touch_time"].shape[0]
         phase = self.phase_index(t)
+        pos, vel, acc = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
         z0 = self.initial_qpos(1)[0, 2]
-        z = z0 + (p.altitude_m - z0) * float(quintic_ramp(t, p.climb_ramp_s))
-        x = np.zeros(n)
+        s, ds, dds = quintic_ramp(t, p.climb_ramp_s)
+        pos[:, 2], vel[:, 2], acc[:, 2] = z0 + (p.altitude_m - z0) * s, (p.altitude_m - z0) * ds, (p.altitude_m - z0) * dds
         if phase >= 1:
-            x[:] = self.x_approach * float(quintic_ramp(t - p.staging_end_s, p.approach_ramp_s))
+            s, ds, dds = quintic_ramp(t - p.staging_end_s, p.approach_ramp_s)
+            pos[:, 0], vel[:, 0], acc[:, 0] = self.x_approach * s, self.x_approach * ds, self.x_approach * dds
         touched = np.isfinite(draws["touch_time"])
         if phase == 2:
-            x[:] = np.where(touched, self.x_perch, self.x_touch)
+            # creep toward the wall at touch_speed until the tip touches (a slow, soft touch)
+            creep = self.x_approach + p.touch_speed_mps * (t - p.approach_end_s)
+            moving = ~touched & (creep < self.x_touch)
+            pos[:, 0] = np.where(touched, self.x_perch, np.minimum(creep, self.x_touch))
+            vel[:, 0] = np.where(moving, p.touch_speed_mps, 0.0)
+            acc[:, 0] = 0.0
+        # first-order approach to the perching angle (time constant pitch_ramp_s / 3): it tilts
+        # the thrust toward the wall at once, so the arm is pressed on from the first touch
+        rate = 3.0 / p.pitch_ramp_s
         since = np.where(touched, t - draws["touch_time"], 0.0)
-        # first-order approach (time constant pitch_ramp_s / 3): it tilts the thrust toward the
-        # wall at once, so the arm is pressed on from the first touch instead of drifting off
-        pitch = np.where(touched, np.deg2rad(p.angle_deg) * -np.expm1(-3.0 * since / p.pitch_ramp_s), 0.0)
-        pos = np.stack([x, np.zeros(n), np.full(n, z)], axis=1)
-        return {"position": pos, "yaw": np.zeros((n, 1)), "pitch": pitch[:, None],
+        decay = np.where(touched, np.exp(-rate * since), 1.0)
+        angle = np.deg2rad(p.angle_deg)
+        return {"position": pos, "velocity": vel, "acceleration": acc, "yaw": np.zeros((n, 1)),
+                "pitch": (angle * (1.0 - decay))[:, None], "pitch_rate": (angle * rate * decay)[:, None] * touched[:, None],
+                "pitch_acc": (-angle * rate * rate * decay)[:, None] * touched[:, None],
                 "perching": touched[:, None].astype(float)}
 
     def update_mission(self, t: float, contact: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> None:
