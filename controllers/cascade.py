@@ -23,7 +23,7 @@ from .laws import ChannelLaw
 from mjctl import frames
 
 COS_FLOOR = float(np.cos(np.deg2rad(75.0)))
-CONTACT_FILTER_S = 0.05
+CONTACT_FILTER_S = 0.3
 TILT_MAX = np.deg2rad(35.0)
 
 
@@ -85,21 +85,22 @@ class QuadrotorCascade:
         v_pos = self.position_law(e_pos, obs["velocity"] - ref["velocity"]) + ref["acceleration"]
         lim = nom.g * np.tan(TILT_MAX)
         v_pos = np.clip(v_pos, [-lim, -lim, -0.6 * nom.g], [lim, lim, 0.9 * nom.g])
-        # perching: the wall holds x and y (static friction makes them uncontrollable, and a
-        # law would wind up against it), so those loops hand over
+        # perching: the wall holds the position (static friction makes it uncontrollable by
+        # thrust, and a law would wind up against it), so the translational loops hand over
         # contact confidence: the touch switch low-passed (CONTACT_FILTER_S), so a flicker of
         # the switch never toggles the models below
         switch = obs["arm_contact"][:, 0] if "arm_contact" in obs else np.zeros(n)
         a = self.dt / (CONTACT_FILTER_S + self.dt)
         self.contact = np.where(perching, self.contact + a * (switch - self.contact), 0.0)
         pinned = self.contact > 0.5
-        off = np.zeros((n, 3), bool)
-        off[:, 0:2] = perching[:, None]
-        v_pos = np.where(off, 0.0, v_pos)
-        # z stays on as a correction of the perching thrust (a bounce must not climb, and a
-        # creep up the wall is pushed back), but its internal states freeze while pinned
-        hold = off.copy()
-        hold[:, 2] = perching & pinned
+        # x and y fade out with the contact confidence: right after the touch the x loop still
+        # presses the arm on (the pitch-up about the tip swings the CoM off the wall), and a
+        # bounce brings it back; z stays on as a correction of the perching thrust.  States
+        # freeze while pinned, so nothing winds up against the wall.
+        fade = np.ones((n, 3))
+        fade[:, 0:2] = np.where(perching, 1.0 - self.contact, 1.0)[:, None]
+        v_pos = v_pos * fade
+        hold = np.repeat((perching & pinned)[:, None], 3, axis=1)
         tilt = np.maximum(np.cos(rpy[:, 0]) * np.cos(rpy[:, 1]), COS_FLOOR)
         u1 = nom.mass * (nom.g + v_pos[:, 2]) / tilt
         # perching: against the wall the vehicle pivots about the arm tip, so the thrust is the

@@ -22,13 +22,13 @@ CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 class ChannelTuning:
     """Per-channel (x, y, z, roll, pitch, yaw) design constants shared by all controllers."""
 
-    wn: tuple = (2.0, 2.0, 3.0, 12.0, 12.0, 6.0)  # rad/s
+    wn: tuple = (1.5, 1.5, 2.0, 12.0, 12.0, 6.0)  # rad/s
     zeta: float = 1.0
-    # D >= |d|: P4's injected disturbances plus the wall contact, which to a free-flight law is
-    # a disturbance too (the pivot moment about the arm tip, L m g 0.15 / J ~ 230 rad/s^2).
-    disturbance_bound: tuple = (3.0, 3.0, 3.0, 250.0, 250.0, 50.0)  # m/s^2, rad/s^2
+    # D >= |d|: P4's injected disturbances with margin (Case I: 0.5 + 0.1 m/s^2, 5 + 0.5 rad/s^2)
+    # and the unmodelled contact effects the perch leaves to the laws
+    disturbance_bound: tuple = (3.0, 3.0, 3.0, 30.0, 30.0, 6.0)  # m/s^2, rad/s^2
     disturbance_rate_bound: tuple = (6.0, 6.0, 6.0, 500.0, 500.0, 100.0)  # C >= |d'|: m/s^3, rad/s^3
-    observer_bandwidth_factor: float = 2.0  # omega_o = factor * wn for observers and boundary layers
+    observer_bandwidth_factor: float = 1.0  # omega_o = factor * wn for observers and boundary layers
 
     def arrays(self) -> dict[str, np.ndarray]:
         out = {"wn": np.asarray(self.wn, float), "D": np.asarray(self.disturbance_bound, float),

@@ -146,7 +146,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
             xfrc[active, bid] = wrench[active]
             batch.step(ids=ids)
         contact = scenario.contact(sensordata)
-        scenario.update_mission((k + 1) * dt, contact, draws)
+        scenario.update_mission((k + 1) * dt, state, contact, draws)
         now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= scenario.n_control)
         ended = active & (now != "running")
         status[ended] = now[ended]

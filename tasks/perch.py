@@ -10,8 +10,9 @@ code path and trial k of a batch equals a single episode with seed k.
 Phase timing and set points (P4 Case I/II text lost the numbers; ours, documented in the
 README): staging 0-4 s climbs from the floor to (0, 0, 1 m); approach 4-8 s flies to the
 stand-off where the arm tip is ``gap_m`` from the wall; perching 8-14 s flies the tip onto
-the wall and, from the first touch, brings the pitch to the perching angle (first order,
-95 % in ``pitch_ramp_s``) while the thrust presses the arm on.  Set-point changes
+the wall and, from the first touch, brings the pitch from its value at the touch to the
+perching angle (critically damped, 95 % in ``pitch_ramp_s``) while the thrust presses the
+arm on.  Set-point changes
 are quintic ramps too.
 """
 
@@ -49,6 +50,7 @@ ERROR_CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 # In the perching phase the x set point creeps up to this far past the touch point, so that a
 # law without integral action still reaches the wall against P4's disturbance offsets.
 PRESS_DEPTH_M = 0.05
+PITCH_RAMP_95 = 4.7439  # (1 + x) exp(-x) = 0.05: a critically damped step is 95 % done at x
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,7 @@ class PerchConfig:
     staging_end_s: float = 4.0
     approach_end_s: float = 8.0
     duration_s: float = 14.0
-    pitch_ramp_s: float = 1.5
+    pitch_ramp_s: float = 2.0
     climb_ramp_s: float = 2.5  # set-point changes are C2 quintic ramps, not steps
     touch_speed_mps: float = 0.05  # creep speed toward the wall until the arm touches
     approach_ramp_s: float = 3.0
@@ -274,7 +276,7 @@ class PerchScenario:
             inertia_scale[i] = 1.0 + streams[3].uniform(-1.0, 1.0, 3) * dist.inertia_uncertainty
         return {"seed": seeds, "phase": phase, "offset": offset, "noise": noise, "sensor": sensor,
                 "inertia_true": inertia_scale * self.inertia_nominal_model[None, :],
-                "touch_time": np.full(n, np.nan)}
+                "touch_time": np.full(n, np.nan), "touch_pitch": np.zeros(n)}
 
     def initial_qpos(self, n: int) -> np.ndarray:
         """Resting on the legs on the floor at the origin, level (P4: start on the ground)."""
@@ -310,28 +312,37 @@ class PerchScenario:
             pos[:, 0], vel[:, 0], acc[:, 0] = self.x_approach * s, self.x_approach * ds, self.x_approach * dds
         touched = np.isfinite(draws["touch_time"])
         if phase == 2:
-            # creep toward the wall at touch_speed until the tip touches (a slow, soft touch)
+            # creep toward the wall at touch_speed until the tip touches (a slow, soft touch),
+            # and keep the set point past the wall so the fading x loop presses the arm on
             creep = self.x_approach + p.touch_speed_mps * (t - p.approach_end_s)
             moving = ~touched & (creep < self.x_touch)
-            pos[:, 0] = np.where(touched, self.x_perch, np.minimum(creep, self.x_touch))
+            pos[:, 0] = np.where(touched, self.x_touch, np.minimum(creep, self.x_touch))
             vel[:, 0] = np.where(moving, p.touch_speed_mps, 0.0)
             acc[:, 0] = 0.0
         # first-order approach to the perching angle (time constant pitch_ramp_s / 3): it tilts
         # the thrust toward the wall at once, so the arm is pressed on from the first touch
-        rate = 3.0 / p.pitch_ramp_s
-        since = np.where(touched, t - draws["touch_time"], 0.0)
-        decay = np.where(touched, np.exp(-rate * since), 1.0)
-        angle = np.deg2rad(p.angle_deg)
+        # from the pitch the vehicle had at the touch (no reference jump), a critically damped
+        # second-order approach to the perching angle (95 % in pitch_ramp_s): it starts at zero
+        # rate, since a fast start would rotate the body about its CoM, lifting the tip off,
+        # instead of about the tip
+        w = PITCH_RAMP_95 / p.pitch_ramp_s
+        x = w * np.where(touched, t - draws["touch_time"], 0.0)
+        decay = np.exp(-x)
+        span = np.where(touched, np.deg2rad(p.angle_deg) - draws["touch_pitch"], 0.0)
+        pitch = np.where(touched, np.deg2rad(p.angle_deg) - span * (1.0 + x) * decay, 0.0)
         return {"position": pos, "velocity": vel, "acceleration": acc, "yaw": np.zeros((n, 1)),
-                "pitch": (angle * (1.0 - decay))[:, None], "pitch_rate": (angle * rate * decay)[:, None] * touched[:, None],
-                "pitch_acc": (-angle * rate * rate * decay)[:, None] * touched[:, None],
+                "pitch": pitch[:, None], "pitch_rate": (span * w * x * decay)[:, None],
+                "pitch_acc": (span * w * w * (1.0 - x) * decay)[:, None],
                 "perching": touched[:, None].astype(float)}
 
-    def update_mission(self, t: float, contact: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> None:
-        """Latch each trial's first arm-tip contact in the perching phase (its touch time)."""
+    def update_mission(self, t: float, state: dict[str, np.ndarray], contact: dict[str, np.ndarray],
+                       draws: dict[str, np.ndarray]) -> None:
+        """Latch each trial's first arm-tip contact in the perching phase: its time and pitch."""
         if self.phase_index(t) == 2:
             new = ~np.isfinite(draws["touch_time"]) & contact["arm_contact"][:, 0]
-            draws["touch_time"][new] = t
+            if np.any(new):
+                draws["touch_time"][new] = t
+                draws["touch_pitch"][new] = frames.quat_to_euler_zyx(state["quat"][new])[:, 1]
 
     def disturbance(self, t: np.ndarray, k: int, draws: dict[str, np.ndarray]) -> np.ndarray:
         """P4 disturbance accelerations (n, 6): m/s^2 (x, y, z world), rad/s^2 (body axes)."""
@@ -376,11 +387,17 @@ class PerchScenario:
 
     def errors(self, state: dict[str, np.ndarray], ref: dict[str, np.ndarray]) -> np.ndarray:
         """True tracking errors (n, 6): x, y, z (m) and roll, pitch, yaw (rad, body-axis
-        rotation-vector error against the reference attitude (0, ref pitch, ref yaw))."""
+        rotation-vector error against the reference attitude (0, ref pitch, ref yaw)).
+
+        While perched, x is measured from the perch point (the CoM position with the arm on
+        the wall at the perching pitch), not from the pressing set point past the wall.
+        """
         n = state["pos"].shape[0]
         rpy_ref = np.concatenate([np.zeros((n, 1)), ref["pitch"], ref["yaw"]], axis=1)
         att = frames.attitude_error(frames.quat_to_rotmat(state["quat"]), frames.euler_zyx_to_rotmat(rpy_ref))
-        return np.concatenate([state["pos"] - ref["position"], att], axis=1)
+        target = ref["position"].copy()
+        target[:, 0] = np.where(ref["perching"][:, 0] > 0.5, self.x_perch, target[:, 0])
+        return np.concatenate([state["pos"] - target, att], axis=1)
 
     def tip_gap(self, state: dict[str, np.ndarray]) -> np.ndarray:
         """Distance (n,) m from the arm tip's surface to the wall plane (< 0: penetrating).
@@ -442,7 +459,9 @@ class PerchTask(control.Task):
         self.episode = -1
         self.status = STATUS_RUNNING
         self.k = 0
-        self.draws: dict[str, np.ndarray] = {}
+        # draws exist before the first episode, so that dm_control can build the observation
+        # spec from a physics that has not been reset yet
+        self.draws: dict[str, np.ndarray] = scenario.sample(np.array([self.seed]))
 
     # dm_control.rl.control.Task API -------------------------------------------------
     def initialize_episode(self, physics: FlightPhysics) -> None:
@@ -472,7 +491,8 @@ class PerchTask(control.Task):
     def after_step(self, physics) -> None:
         self.k += 1
         sc = self.scenario
-        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, sc.contact(physics.data.sensordata[None]), self.draws)
+        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, self._state(physics),
+                          sc.contact(physics.data.sensordata[None]), self.draws)
 
     def action_spec(self, physics):
         return mujoco_action_spec(physics)

@@ -1,0 +1,85 @@
+"""The user's surface: CLI errors, a short run and a short compare end to end."""
+
+import json
+
+import numpy as np
+import pytest
+
+from mjctl import trajectory
+from mjctl.cli import main
+
+
+def _err(capsys, argv):
+    code = main(argv)
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and err.startswith("mjctl: error:") and "\n" not in err
+    return err
+
+
+def test_bad_input_is_one_line_errors(capsys):
+    assert "known tasks" in _err(capsys, ["run", "perch.nope", "--controller", "asocc"])
+    assert "known controllers" in _err(capsys, ["run", "perch.case1", "--controller", "lqr"])
+    assert "unknown --set key" in _err(capsys, ["run", "perch.case1", "--controller", "asocc", "--set", "wall.x=1"])
+    assert "wn" in _err(capsys, ["run", "perch.case1", "--controller", "asocc", "--gain", "wn=-3"])
+    assert "--trials" in _err(capsys, ["compare", "perch.case1", "--controllers", "asocc", "--trials", "0"])
+
+
+def test_run_writes_a_trajectory(tmp_path, short_overrides, capsys):
+    out = tmp_path / "run.npz"
+    sets = sum((["--set", s] for s in short_overrides), [])
+    assert main(["run", "perch.case2", "--controller", "socc", "--seed", "4", "-o", str(out), *sets]) == 0
+    arrays, meta = trajectory.load(out)
+    assert meta["seed"] == 4 and meta["controller"] == "socc" and meta["status"] in ("completed", "time_limit")
+    assert "<mujoco" in meta["model_xml"]
+    for key in ("truth/arm_contact", "truth/contact_force", "err/pitch", "obs/position", "ref/pitch"):
+        assert key in arrays and arrays[key].shape[0] == arrays["time"].shape[0]
+
+
+def test_compare_end_to_end(tmp_path, short_overrides, capsys):
+    out = tmp_path / "study"
+    js = tmp_path / "r.json"
+    sets = sum((["--set", s] for s in short_overrides), [])
+    code = main(["compare", "perch.case2", "--controllers", "asocc,socc", "--trials", "3", "--seed", "10",
+                 "--workers", "2", "-o", str(out), "--json", str(js), "--quiet", *sets])
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "Table 1" in printed and "Table 2" in printed and "P4" in printed
+    result = json.loads(js.read_text())
+    assert result["task"] == "perch.case2" and result["trials"] == 3 and result["seed"] == 10
+    for c in ("asocc", "socc"):
+        r = result["results"][c]
+        assert isinstance(r["failed"], int) and 0 <= r["failed"] <= 3
+        assert set(r["metrics"]) == {"x", "y", "z", "roll", "pitch", "yaw"}
+        for ch in r["metrics"].values():
+            assert set(ch) == {"IAE", "ISE", "ITAE", "MSE", "RMSE"}
+            assert all(v["mean"] is None or np.isfinite(v["mean"]) for v in ch.values())
+        files = sorted((out / c).glob("trial_*.npz"))
+        assert [f.name for f in files] == ["trial_00010.npz", "trial_00011.npz", "trial_00012.npz"]
+    assert (out / "metrics.csv").read_text().count("\n") == 1 + 6
+    assert (out / "fig_states.png").stat().st_size > 1000 and (out / "fig_observer.png").exists()
+
+
+def test_a_failing_trial_never_loses_the_others(tmp_path, short_overrides, monkeypatch):
+    from mjctl import runner, study
+
+    real = runner.run_batch
+
+    def flaky(scenario, controller, seeds, **kw):
+        if 21 in list(seeds):
+            raise RuntimeError("injected failure")
+        return real(scenario, controller, seeds, **kw)
+
+    monkeypatch.setattr(study, "run_batch", flaky)
+    summary = study.compare("perch.case1", ["socc"], 3, seed=20, out_dir=tmp_path, overrides=short_overrides,
+                            progress=False)
+    counts = summary["results"]["socc"]["status_counts"]
+    assert counts.get("error") == 1 and sum(counts.values()) == 3
+    rows = (tmp_path / "metrics.csv").read_text().splitlines()
+    assert len(rows) == 4 and "injected failure" in rows[2]
+
+
+@pytest.mark.parametrize("trials", [1])
+def test_cli_list(capsys, trials):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert "perch.case2" in out and "asocc" in out

@@ -1,0 +1,55 @@
+"""One code path: a dm-control episode equals the same seed's trial in a lock-step batch."""
+
+import numpy as np
+import pytest
+
+from mjctl import runner
+from mjctl.controllers import make
+from mjctl.tasks import registry
+
+
+def _episode(task, seed, overrides, controller="asocc"):
+    env = registry.load(task, seed=seed, overrides=overrides)
+    sc = env.task.scenario
+    return runner.run_episode(env, make(controller, sc.params, sc.cfg.sim.control_dt_s), task)
+
+
+def _batch(task, seeds, overrides, controller="asocc"):
+    cfg = registry.config(task, overrides)
+    sc = registry.entry(task).scenario(cfg)
+    return runner.run_batch(sc, make(controller, sc.params, cfg.sim.control_dt_s), seeds, task)
+
+
+@pytest.mark.parametrize("task", ["perch.case1", "perch.case2"])
+def test_trial_k_of_batch_equals_single_episode(task, short_overrides):
+    batch = _batch(task, [5, 6, 7], short_overrides)
+    single = _episode(task, 6, short_overrides)
+    trial = batch[1]
+    assert trial.seed == single.seed == 6 and trial.status == single.status
+    assert set(trial.arrays) == set(single.arrays)
+    for key, value in single.arrays.items():
+        assert np.array_equal(value, trial.arrays[key]), key
+
+
+def test_same_seed_same_trajectory_and_seeds_differ(short_overrides):
+    a = _batch("perch.case2", [3], short_overrides)[0].arrays
+    b = _batch("perch.case2", [3], short_overrides)[0].arrays
+    c = _batch("perch.case2", [4], short_overrides)[0].arrays
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    assert not np.array_equal(a["qpos"], c["qpos"])
+
+
+def test_force_hook_runs_every_physics_step(short_overrides):
+    env = registry.load("perch.case1", seed=0, overrides=short_overrides)
+    calls = []
+    env.reset()
+    hook = env.physics.force_hook
+    env.physics.force_hook = lambda p: (calls.append(p.data.time), hook(p))
+    env.step(np.full(4, 0.07))
+    assert len(calls) == env.task.scenario.n_sub  # once before every mj_step, not once per control step
+    assert np.any(env.physics.data.xfrc_applied != 0)
+
+
+def test_fluid_model_is_off():
+    env = registry.load("perch.case1")
+    assert env.physics.model.opt.density == 0 and env.physics.model.opt.viscosity == 0
