@@ -122,7 +122,9 @@ class QuadrotorCascade:
         sy, cy = np.sin(yaw_d), np.cos(yaw_d)
         roll_d = np.arcsin(np.clip(ux * sy - uy * cy, -1.0, 1.0))
         pitch_free = np.arcsin(np.clip((ux * cy + uy * sy) / np.cos(roll_d), -1.0, 1.0))
-        pitch_d = np.where(perching, ref["pitch"][:, 0], pitch_free)
+        # perching: the reference pitch plus what is left of the (fading) x loop's pitch, which
+        # is continuous at the touch (reference 0, fade 1) and presses the arm on after it
+        pitch_d = np.where(perching, ref["pitch"][:, 0] + pitch_free, pitch_free)
         rpy_d = np.stack([roll_d, pitch_d, yaw_d], axis=1)
 
         # rotational channels

@@ -10,9 +10,8 @@ code path and trial k of a batch equals a single episode with seed k.
 Phase timing and set points (P4 Case I/II text lost the numbers; ours, documented in the
 README): staging 0-4 s climbs from the floor to (0, 0, 1 m); approach 4-8 s flies to the
 stand-off where the arm tip is ``gap_m`` from the wall; perching 8-14 s flies the tip onto
-the wall and, from the first touch, brings the pitch from its value at the touch to the
-perching angle (critically damped, 95 % in ``pitch_ramp_s``) while the thrust presses the
-arm on.  Set-point changes
+the wall and, from the first touch, brings the pitch reference from level to the perching
+angle (critically damped, 95 % in ``pitch_ramp_s``) while the thrust presses the arm on.  Set-point changes
 are quintic ramps too.
 """
 
@@ -198,16 +197,15 @@ class PerchScenario:
             drag_z=float(self.params["drag"]["k_z"]),
         )
         self.tip_body = np.asarray(self.params["arm"]["tip_body_m"], float)
-        self.tip_radius = float(self.params["arm"]["tip_radius_m"])
-        self.tip_half_length = 0.5 * float(self.params["arm"]["tip_length_m"])
+        self.tip_half_size = np.asarray(self.params["arm"]["tip_half_size_m"], float)
         self.n_sub = int(round(cfg.sim.control_dt_s / cfg.sim.physics_dt_s))
         self.n_control = int(round(cfg.perch.duration_s / cfg.sim.control_dt_s))
         inc = np.deg2rad(cfg.wall.inclination_deg)
         self.wall_normal = np.array([-np.sin(inc), 0.0, np.cos(inc)])  # toward the vehicle
         self.wall_point = np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])
-        self.x_approach = self._com_x_touching(0.0, self.tip_radius + cfg.perch.gap_m)
-        self.x_touch = self._com_x_touching(0.0, self.tip_radius - PRESS_DEPTH_M)
-        self.x_perch = self._com_x_touching(np.deg2rad(cfg.perch.angle_deg), self.tip_radius)
+        self.x_approach = self._com_x_touching(0.0, cfg.perch.gap_m)
+        self.x_touch = self._com_x_touching(0.0, -PRESS_DEPTH_M)
+        self.x_perch = float(self.perch_x(np.array([np.deg2rad(cfg.perch.angle_deg)]))[0])
 
     # ---------------------------------------------------------------- the model
     @cached_property
@@ -239,12 +237,21 @@ class PerchScenario:
         return model
 
     def _com_x_touching(self, pitch: float, clearance: float) -> float:
-        """CoM x at perch altitude where the arm tip is ``clearance`` from the wall plane."""
+        """CoM x at perch altitude where the arm tip's surface is ``clearance`` from the wall."""
         r = frames.euler_zyx_to_rotmat(np.array([[0.0, pitch, 0.0]]))[0]
         tip = r @ self.tip_body
         n, w = self.wall_normal, self.wall_point
-        # n . (p + tip - w) = clearance with p = (x, 0, altitude)
-        return float((clearance + n @ w - n[2] * self.cfg.perch.altitude_m - n @ tip) / n[0])
+        # n . (p + tip - w) = support + clearance with p = (x, 0, altitude)
+        support = self.tip_support(np.array([pitch]))[0]
+        return float((support + clearance + n @ w - n[2] * self.cfg.perch.altitude_m - n @ tip) / n[0])
+
+    def tip_support(self, pitch: np.ndarray) -> np.ndarray:
+        """Extent (n,) m of the tip box along the wall normal at ``pitch`` (no roll, no yaw)."""
+        c, s = np.cos(pitch), np.sin(pitch)
+        n = self.wall_normal
+        # body axes x = (c, 0, -s), z = (s, 0, c) in the world at this pitch
+        h = self.tip_half_size
+        return h[0] * np.abs(c * n[0] - s * n[2]) + h[1] * abs(n[1]) + h[2] * np.abs(s * n[0] + c * n[2])
 
     # ---------------------------------------------------------------- per-trial draws
     def sample(self, seeds: np.ndarray) -> dict[str, np.ndarray]:
@@ -276,7 +283,7 @@ class PerchScenario:
             inertia_scale[i] = 1.0 + streams[3].uniform(-1.0, 1.0, 3) * dist.inertia_uncertainty
         return {"seed": seeds, "phase": phase, "offset": offset, "noise": noise, "sensor": sensor,
                 "inertia_true": inertia_scale * self.inertia_nominal_model[None, :],
-                "touch_time": np.full(n, np.nan), "touch_pitch": np.zeros(n)}
+                "touch_time": np.full(n, np.nan), "touch_tip_z": np.full(n, cfg.perch.altitude_m + self.tip_body[2])}
 
     def initial_qpos(self, n: int) -> np.ndarray:
         """Resting on the legs on the floor at the origin, level (P4: start on the ground)."""
@@ -321,28 +328,52 @@ class PerchScenario:
             acc[:, 0] = 0.0
         # first-order approach to the perching angle (time constant pitch_ramp_s / 3): it tilts
         # the thrust toward the wall at once, so the arm is pressed on from the first touch
-        # from the pitch the vehicle had at the touch (no reference jump), a critically damped
-        # second-order approach to the perching angle (95 % in pitch_ramp_s): it starts at zero
-        # rate, since a fast start would rotate the body about its CoM, lifting the tip off,
-        # instead of about the tip
+        # a critically damped second-order approach from level to the perching angle (95 % in
+        # pitch_ramp_s): it starts at zero rate, since a fast start would rotate the body about
+        # its CoM, lifting the tip off, instead of about the tip
         w = PITCH_RAMP_95 / p.pitch_ramp_s
         x = w * np.where(touched, t - draws["touch_time"], 0.0)
         decay = np.exp(-x)
-        span = np.where(touched, np.deg2rad(p.angle_deg) - draws["touch_pitch"], 0.0)
-        pitch = np.where(touched, np.deg2rad(p.angle_deg) - span * (1.0 + x) * decay, 0.0)
+        span = np.where(touched, np.deg2rad(p.angle_deg), 0.0)
+        pitch = span * (1.0 - (1.0 + x) * decay)
+        pitch_rate = span * w * x * decay
+        # while pivoting about the tip the CoM rises with the pitch; z follows that height
+        z_perch, dz_dpitch = self.perch_height(pitch, draws["touch_tip_z"])
+        pos[:, 2] = np.where(touched, z_perch, pos[:, 2])
+        vel[:, 2] = np.where(touched, dz_dpitch * pitch_rate, vel[:, 2])
+        acc[:, 2] = np.where(touched, 0.0, acc[:, 2])
         return {"position": pos, "velocity": vel, "acceleration": acc, "yaw": np.zeros((n, 1)),
-                "pitch": pitch[:, None], "pitch_rate": (span * w * x * decay)[:, None],
+                "pitch": pitch[:, None], "pitch_rate": pitch_rate[:, None],
                 "pitch_acc": (span * w * w * (1.0 - x) * decay)[:, None],
                 "perching": touched[:, None].astype(float)}
 
+    def perch_height(self, pitch: np.ndarray, tip_z: np.ndarray | float | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """CoM height (n,) m, and its derivative in pitch, of a vehicle pivoting about its arm
+        tip held at height ``tip_z`` (default: where the level approach puts it)."""
+        x_t, z_t = self.tip_body[0], self.tip_body[2]
+        if tip_z is None:
+            tip_z = self.cfg.perch.altitude_m + z_t
+        return tip_z - (z_t * np.cos(pitch) - x_t * np.sin(pitch)), x_t * np.cos(pitch) + z_t * np.sin(pitch)
+
+    def perch_x(self, pitch: np.ndarray, tip_z: np.ndarray | float | None = None) -> np.ndarray:
+        """CoM x (n,) m with the arm tip on the wall at ``pitch`` and the CoM at perch height."""
+        n, w = self.wall_normal, self.wall_point
+        z, _ = self.perch_height(pitch, tip_z)
+        tip_x = self.tip_body[0] * np.cos(pitch) + self.tip_body[2] * np.sin(pitch)
+        tip_z = -self.tip_body[0] * np.sin(pitch) + self.tip_body[2] * np.cos(pitch)
+        # n . (p + tip - w) = tip radius, p = (x, 0, z)
+        return (self.tip_support(pitch) + n @ w - n[2] * (z + tip_z) - n[0] * tip_x) / n[0]
+
     def update_mission(self, t: float, state: dict[str, np.ndarray], contact: dict[str, np.ndarray],
                        draws: dict[str, np.ndarray]) -> None:
-        """Latch each trial's first arm-tip contact in the perching phase: its time and pitch."""
+        """Latch each trial's first arm-tip contact in the perching phase: time and tip height."""
         if self.phase_index(t) == 2:
             new = ~np.isfinite(draws["touch_time"]) & contact["arm_contact"][:, 0]
             if np.any(new):
                 draws["touch_time"][new] = t
-                draws["touch_pitch"][new] = frames.quat_to_euler_zyx(state["quat"][new])[:, 1]
+                rot = frames.quat_to_rotmat(state["quat"][new])
+                tip = state["pos"][new] + frames.rotate(rot, np.broadcast_to(self.tip_body, rot.shape[:2]))
+                draws["touch_tip_z"][new] = tip[:, 2]
 
     def disturbance(self, t: np.ndarray, k: int, draws: dict[str, np.ndarray]) -> np.ndarray:
         """P4 disturbance accelerations (n, 6): m/s^2 (x, y, z world), rad/s^2 (body axes)."""
@@ -390,27 +421,34 @@ class PerchScenario:
         rotation-vector error against the reference attitude (0, ref pitch, ref yaw)).
 
         While perched, x is measured from the perch point (the CoM position with the arm on
-        the wall at the perching pitch), not from the pressing set point past the wall.
+        the wall at the reference pitch, :meth:`perch_x`), not from the pressing set point past
+        the wall.
         """
         n = state["pos"].shape[0]
         rpy_ref = np.concatenate([np.zeros((n, 1)), ref["pitch"], ref["yaw"]], axis=1)
         att = frames.attitude_error(frames.quat_to_rotmat(state["quat"]), frames.euler_zyx_to_rotmat(rpy_ref))
         target = ref["position"].copy()
-        target[:, 0] = np.where(ref["perching"][:, 0] > 0.5, self.x_perch, target[:, 0])
+        pitch = ref["pitch"][:, 0]
+        tip_z = ref["position"][:, 2] + self.tip_body[2] * np.cos(pitch) - self.tip_body[0] * np.sin(pitch)
+        target[:, 0] = np.where(ref["perching"][:, 0] > 0.5, self.perch_x(pitch, tip_z), target[:, 0])
         return np.concatenate([state["pos"] - target, att], axis=1)
 
     def tip_gap(self, state: dict[str, np.ndarray]) -> np.ndarray:
-        """Distance (n,) m from the arm tip's surface to the wall plane (< 0: penetrating).
+        """Distance (n,) m from the arm tip box to the wall plane (< 0: penetrating).
 
-        Geometric truth, independent of MuJoCo's contact list (which flickers at the
-        0.1 mm scale of soft-contact penetration); the crossbar's two ends are checked.
+        Geometric truth over the box's eight corners, independent of MuJoCo's contact list
+        (which flickers at the 0.1 mm scale of soft-contact penetration).
         """
         rot = frames.quat_to_rotmat(state["quat"])
         gaps = []
-        for dy in (-self.tip_half_length, self.tip_half_length):
-            end = state["pos"] + frames.rotate(rot, np.broadcast_to(self.tip_body + [0.0, dy, 0.0], rot.shape[:2]))
-            gaps.append(((end - self.wall_point) * self.wall_normal).sum(axis=1) - self.tip_radius)
-        return np.minimum(gaps[0], gaps[1])
+        h = self.tip_half_size
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                for sz in (-1, 1):
+                    corner = self.tip_body + h * [sx, sy, sz]
+                    world = state["pos"] + frames.rotate(rot, np.broadcast_to(corner, rot.shape[:2]))
+                    gaps.append(((world - self.wall_point) * self.wall_normal).sum(axis=1))
+        return np.min(gaps, axis=0)
 
     def contact(self, sensordata: np.ndarray) -> dict[str, np.ndarray]:
         """True contact channels from the scene's contact sensors."""

@@ -43,10 +43,11 @@
            sensors can tell the arm tip from the airframe -->
       <body name="arm">
         <geom name="arm_rod" class="quad_visual" type="capsule" size="0.0015" fromto="0.012 0 0.010 0.062 0 0.052" rgba="0.1 0.1 0.1 1"/>
-        <!-- the tip is a 4 cm rubber crossbar (capsule along body y): two-point contact with
-             the wall resists yaw about the tip, which a single point would leave free -->
-        <geom name="arm_tip" type="capsule" size="0.005" fromto="0.062 -0.02 0.052 0.062 0.02 0.052"
-              density="0" friction="1.0 0.005 0.0001" solref="0.01 1" condim="3" rgba="0.95 0.8 0.1 1"/>
+        <!-- the tip is a 4 cm rubber crossbar (a box along body y): its edge meets the wall in
+             several contact points, which resist yaw and roll about the tip; a single point
+             (a sphere, or a capsule, which MuJoCo touches a box with once) would leave them free -->
+        <geom name="arm_tip" type="box" size="0.004 0.02 0.004" pos="0.062 0 0.052" density="0"
+              friction="1.0 0.005 0.0001" solref="0.004 1" condim="3" rgba="0.95 0.8 0.1 1"/>
       </body>
       <body name="legs">
         <geom name="leg1" class="quad_collision" type="capsule" size="0.002" fromto="0.02 -0.02 -0.006 0.02 -0.02 -0.03"/>

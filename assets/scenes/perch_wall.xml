@@ -3,7 +3,7 @@
 <mujoco model="perch_wall">
   <include file="../quadrotor/model.xml"/>
   <!-- 1 kHz physics; our force models own aerodynamics, so MuJoCo's fluid model is off -->
-  <option timestep="0.001" integrator="implicitfast" cone="elliptic" density="0" viscosity="0"
+  <option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="5" density="0" viscosity="0"
           gravity="0 0 -9.81"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
@@ -23,7 +23,7 @@
     <geom name="floor" type="plane" size="6 6 0.1" material="grid" friction="0.8 0.005 0.0001"/>
     <!-- wall: a thick box whose face toward -x is the perching surface (placed by the task) -->
     <geom name="wall" type="box" size="0.05 1.5 1.5" pos="1.55 0 1.0" material="wall"
-          friction="1.0 0.005 0.0001" solref="0.01 1"/>
+          friction="1.0 0.005 0.0001" solref="0.004 1"/>
     <camera name="side" pos="0.8 -2.4 1.1" xyaxes="1 0 0 0 0.2 1" fovy="45"/>
     <camera name="overview" pos="-1.2 -1.6 2.2" xyaxes="0.8 -0.6 0 0.35 0.47 0.81" fovy="55"/>
   </worldbody>
