@@ -20,6 +20,7 @@ CONTROLLERS = Registry("controller")
 
 _POS, _ATT = slice(0, 3), slice(3, 6)
 _SCALAR_GAINS = ("zeta", "observer_bandwidth_factor")
+TSMC_LAYER_FACTOR = 4.0
 
 
 def _socc_gains(t: dict, zeta: float):
@@ -49,7 +50,9 @@ def _make_stsmc(t: dict, zeta: float, dt: float):
 def _make_tsmc(t: dict, zeta: float, dt: float):
     r = 5.0 / 3.0
     switching = 1.1 * t["D"]
-    layer = switching / t["wo"] ** 2  # the layer's linear stiffness is omega_o^2, as ASOCC's observer
+    # boundary layer: its linear stiffness (D + eta) / eps is (4 wn)^2, a layer whose dynamics
+    # are four times faster than the channel's (a thinner one chatters through the motor lag)
+    layer = switching / (TSMC_LAYER_FACTOR * t["wn"]) ** 2
     return [TSMCLaw(t["wn"][s] ** r, switching[s], layer[s], dt, p_over_q=r) for s in (_POS, _ATT)]
 
 

@@ -152,7 +152,7 @@ class TSMCLaw(ChannelLaw):
 
     p/q = 5/3; beta = wn^(p/q), so that on s = 0 the error obeys e' = -sig(beta e)^(q/p), whose
     rate at |e| = 1 is wn; switching gain D + eta with eta = 0.1 D; boundary layer on s of
-    width (D + eta) / omega_o^2, so that its linear stiffness is omega_o^2.
+    width (D + eta) / (4 wn)^2, so that its linear stiffness is (4 wn)^2.
     """
 
     name = "tsmc"

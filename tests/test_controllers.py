@@ -21,8 +21,13 @@ def _obs(rng, n, pitch=0.0):
     return ({"position": rng.normal(0, 0.1, (n, 3)) + [0, 0, 1], "velocity": rng.normal(0, 0.1, (n, 3)),
              "quat": frames.rotmat_to_quat(frames.euler_zyx_to_rotmat(rpy)),
              "angular_velocity": rng.normal(0, 0.2, (n, 3))},
-            {"position": np.tile([0.0, 0.0, 1.0], (n, 1)), "yaw": np.zeros((n, 1)),
-             "pitch": np.full((n, 1), pitch), "perching": np.full((n, 1), float(pitch > 0))})
+            _ref(n, pitch))
+
+
+def _ref(n, pitch=0.0):
+    return {"position": np.tile([0.0, 0.0, 1.0], (n, 1)), "velocity": np.zeros((n, 3)), "acceleration": np.zeros((n, 3)),
+            "yaw": np.zeros((n, 1)), "pitch": np.full((n, 1), pitch), "pitch_rate": np.zeros((n, 1)),
+            "pitch_acc": np.zeros((n, 1)), "perching": np.full((n, 1), float(pitch > 0))}
 
 
 @pytest.mark.parametrize("name", CONTROLLERS.names())
@@ -59,9 +64,7 @@ def test_hover_thrust_balances_nominal_weight():
     c.reset(1)
     obs = {"position": np.array([[0.0, 0.0, 1.0]]), "velocity": np.zeros((1, 3)),
            "quat": np.array([[1.0, 0, 0, 0]]), "angular_velocity": np.zeros((1, 3))}
-    ref = {"position": np.array([[0.0, 0.0, 1.0]]), "yaw": np.zeros((1, 1)), "pitch": np.zeros((1, 1)),
-           "perching": np.zeros((1, 1))}
-    thrust = c(0.0, obs, ref)
+    thrust = c(0.0, obs, _ref(1))
     v = PARAMS["vehicle"]
     np.testing.assert_allclose(thrust.sum(), v["mass_kg"] * v["gravity_mps2"], rtol=1e-12)
     np.testing.assert_allclose(thrust, thrust[0, 0])

@@ -81,9 +81,15 @@ def test_wall_placement_follows_config(inclination):
     np.testing.assert_allclose(face_normal, sc.wall_normal, atol=1e-12)
     assert sc.wall_normal[2] == pytest.approx(np.cos(np.deg2rad(inclination)))
     # the perch set point puts the arm tip on that face at the perching pitch
-    state = sc.state_views(np.array([[sc.x_perch, 0.0, cfg.perch.altitude_m, *_quat_pitch(cfg.perch.angle_deg)]]),
+    pitch = np.deg2rad(cfg.perch.angle_deg)
+    z = sc.perch_height(np.array([pitch]))[0][0]
+    state = sc.state_views(np.array([[sc.x_perch, 0.0, z, *_quat_pitch(cfg.perch.angle_deg)]]),
                            np.zeros((1, 6)), np.zeros((1, 4)))
     assert sc.tip_gap(state)[0] == pytest.approx(0.0, abs=1e-12)
+    # and the approach stand-off leaves the configured gap, level, at the perch altitude
+    state = sc.state_views(np.array([[sc.x_approach, 0.0, cfg.perch.altitude_m, 1.0, 0, 0, 0]]),
+                           np.zeros((1, 6)), np.zeros((1, 4)))
+    assert sc.tip_gap(state)[0] == pytest.approx(cfg.perch.gap_m, abs=1e-12)
 
 
 def _quat_pitch(deg):

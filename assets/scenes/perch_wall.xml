@@ -3,7 +3,7 @@
 <mujoco model="perch_wall">
   <include file="../quadrotor/model.xml"/>
   <!-- 1 kHz physics; our force models own aerodynamics, so MuJoCo's fluid model is off -->
-  <option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10" noslip_iterations="5" density="0" viscosity="0"
+  <option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10" density="0" viscosity="0"
           gravity="0 0 -9.81"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>

@@ -1,0 +1,43 @@
+"""P4's perch in MuJoCo contact: ASOCC in Case I (the issue's acceptance criteria, seed 0)."""
+
+import numpy as np
+import pytest
+
+from mjctl import frames
+from mjctl.controllers import make
+from mjctl.runner import run_batch
+from mjctl.tasks import registry
+
+
+@pytest.fixture(scope="module")
+def perch_run():
+    cfg = registry.config("perch.case1")
+    sc = registry.entry("perch.case1").scenario(cfg)
+    return sc, run_batch(sc, make("asocc", sc.params, cfg.sim.control_dt_s), [0], "perch.case1")[0]
+
+
+def test_asocc_perches_and_holds(perch_run):
+    sc, r = perch_run
+    a = r.arrays
+    assert r.status == "completed"
+    touching = a["truth/tip_gap"] < 5e-4  # within soft-contact penetration of the wall
+    first = int(np.argmax(touching))
+    assert touching.any() and a["time"][first] > sc.cfg.perch.approach_end_s
+    assert touching[first:].all(), "the arm tip left the wall after the first touch"
+    assert a["truth/arm_contact"][-1] > 0.5
+    assert abs(np.rad2deg(a["err/pitch"][-1])) < 1.0
+    rot = frames.quat_to_rotmat(a["qpos"][:, 3:7])
+    tip = a["qpos"][:, :3] + frames.rotate(rot, np.broadcast_to(sc.tip_body, rot.shape[:2]))
+    slide = np.linalg.norm(tip[first:] - tip[first], axis=1).max()
+    assert slide < 0.01, f"the arm tip slid {slide * 100:.1f} cm on the wall"
+
+
+def test_the_airframe_never_touches_and_contact_force_is_physical(perch_run):
+    sc, r = perch_run
+    a = r.arrays
+    normal = a["truth/contact_force"][:, 0]
+    on = a["truth/arm_contact"] > 0.5
+    # pressed on by the tilted thrust: about T sin(theta) once settled (a fraction of weight)
+    weight = sc.mass_true * 9.81
+    late = a["time"] > a["time"][-1] - 2.0
+    assert np.all(normal[on & late] > 0.1 * weight) and np.all(normal[on & late] < 2.0 * weight)
