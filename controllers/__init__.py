@@ -11,10 +11,11 @@ import dataclasses
 
 import numpy as np
 
+from mjctl.registry import Registry
+
 from .cascade import QuadrotorCascade
 from .laws import APIDLaw, ASOCCLaw, SOCCLaw, STSMCLaw, TSMCLaw
 from .tuning import CHANNELS, ChannelTuning
-from mjctl.registry import Registry
 
 CONTROLLERS = Registry("controller")
 

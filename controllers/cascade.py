@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .laws import ChannelLaw
 from mjctl import frames
+
+from .laws import ChannelLaw
 
 COS_FLOOR = float(np.cos(np.deg2rad(75.0)))
 CONTACT_FILTER_S = 0.3

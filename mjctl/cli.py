@@ -63,7 +63,8 @@ def _cmd_compare(args) -> int:
     out = Path(args.output)
     t0 = time.perf_counter()
     summary = study.compare(args.task, controllers, args.trials, seed=args.seed, workers=args.workers,
-                            out_dir=out, overrides=args.set, gains=_gains(args.gain), progress=not args.quiet)
+                            out_dir=out, overrides=args.set, gains=_gains(args.gain), progress=not args.quiet,
+                            log_hz=args.log_hz)
     wall = time.perf_counter() - t0
     print((out / "table.md").read_text())
     if args.json:
@@ -104,6 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE")
     cmp_.add_argument("-o", "--output", default="out/study")
     cmp_.add_argument("--json", default=None)
+    cmp_.add_argument("--log-hz", type=float, default=100.0,
+                      help="sample rate of the trajectory files (metrics always use every control sample)")
     cmp_.add_argument("--quiet", action="store_true")
     cmp_.set_defaults(func=_cmd_compare)
     return p

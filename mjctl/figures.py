@@ -45,12 +45,12 @@ def study_figures(out: Path, summary: dict, records) -> list[Path]:
         a = run["a"]
         rpy = np.rad2deg(frames.quat_to_euler_zyx(a["qpos"][:, 3:7]))
         series = [a["qpos"][:, 0], a["qpos"][:, 1], a["qpos"][:, 2], rpy[:, 0], rpy[:, 1], rpy[:, 2]]
-        for ax, y in zip(axes, series):
+        for ax, y in zip(axes, series, strict=True):
             ax.plot(a["time"], y, color=COLORS.get(name), lw=1, label=name)
     a, meta = next(iter(runs.values()))["a"], next(iter(runs.values()))["meta"]
     refs = [a["ref/position"][:, 0], a["ref/position"][:, 1], a["ref/position"][:, 2], None,
             np.rad2deg(a["ref/pitch"][:, 0]), np.rad2deg(a["ref/yaw"][:, 0])]
-    for ax, lab, ref in zip(axes, labels, refs):
+    for ax, lab, ref in zip(axes, labels, refs, strict=True):
         if ref is not None:
             ax.plot(a["time"], ref, "k--", lw=0.8, label="reference")
         ax.set_ylabel(lab)
@@ -66,7 +66,7 @@ def study_figures(out: Path, summary: dict, records) -> list[Path]:
         axes[0].plot(a["time"], a["diag/thrust"][:, 0], color=COLORS.get(name), lw=1, label=name)
         for i in range(3):
             axes[i + 1].plot(a["time"], 1e3 * a["diag/torque"][:, i], color=COLORS.get(name), lw=0.8)
-    for ax, lab in zip(axes, ("thrust u1 (N)", "tau_roll (mN m)", "tau_pitch (mN m)", "tau_yaw (mN m)")):
+    for ax, lab in zip(axes, ("thrust u1 (N)", "tau_roll (mN m)", "tau_pitch (mN m)", "tau_yaw (mN m)"), strict=True):
         ax.set_ylabel(lab)
         _phases(ax, meta)
     axes[0].legend(ncol=5, fontsize=7)

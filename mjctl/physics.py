@@ -21,7 +21,7 @@ class FlightPhysics(dm_mujoco.Physics):
     for bit given the same inputs.
     """
 
-    force_hook: Callable[["FlightPhysics"], None] | None = None
+    force_hook: Callable[[FlightPhysics], None] | None = None
 
     def step(self, nstep: int = 1) -> None:
         with self.check_invalid_state():

@@ -40,8 +40,12 @@ class TrialRecord:
 
 
 def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: list[int], out_dir: str,
-         nthread: int) -> list[TrialRecord]:
-    """Run ``seeds`` of one controller as one batch (top level: picklable for workers)."""
+         nthread: int, log_every: int = 1) -> list[TrialRecord]:
+    """Run ``seeds`` of one controller as one batch (top level: picklable for workers).
+
+    Metrics use every control sample; the trajectory files keep every ``log_every``-th one
+    (and the last), so that a 500-trial study stays a few hundred MB.
+    """
     from mjctl.controllers import make
     from mjctl.tasks import registry
 
@@ -57,7 +61,9 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
             m = {ch: metrics.tracking_metrics(a["time"], a[f"err/{ch}"]) for ch in scenario.error_channels} \
                 if res.length >= 2 else {}
             path = Path(out_dir) / controller / f"trial_{res.seed:05d}.npz"
-            trajectory.save(path, a, res.meta)
+            keep = np.unique(np.r_[np.arange(0, res.length, log_every), res.length - 1]) if res.length else []
+            meta = {**res.meta, "log_every": log_every}
+            trajectory.save(path, {k: v[keep] for k, v in a.items()}, meta)
             records.append(TrialRecord(controller, res.seed, res.status, res.length, m, str(path)))
         return records
 
@@ -76,7 +82,7 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
 
 def compare(task: str, controllers: list[str], trials: int, seed: int = 0, workers: int = 1,
             out_dir: str | Path = "out/study", overrides: list[str] | None = None,
-            gains: dict | None = None, batch_size: int = 50, progress: bool = True) -> dict:
+            gains: dict | None = None, batch_size: int = 50, progress: bool = True, log_hz: float | None = 100.0) -> dict:
     """Run the study; write metrics.csv, summary.json, table.md and figures; return the summary.
 
     The summary follows the ``--json`` contract: {"task", "trials", "seed", "results":
@@ -94,12 +100,16 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     for c in controllers:
         CONTROLLERS.get(c)
     overrides = list(overrides or [])
-    registry.config(task, overrides)  # validate before spawning anything
+    if log_hz is not None and log_hz <= 0:
+        raise ValueError(f"--log-hz must be > 0, got {log_hz}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    control_dt = registry.config(task, overrides).sim.control_dt_s
+    log_every = 1 if not log_hz else max(1, int(round(1.0 / (log_hz * control_dt))))
     seeds = [seed + i for i in range(trials)]
     chunks = [seeds[i:i + batch_size] for i in range(0, trials, batch_size)]
-    jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 else 0) for c in controllers for ch in chunks]
+    jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 else 0, log_every)
+            for c in controllers for ch in chunks]
     records: list[TrialRecord] = []
     bar = _progress(len(jobs), progress)
     if workers == 1:
@@ -108,7 +118,7 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
             bar.update(1)
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            for recs in pool.map(_job, *zip(*jobs)):
+            for recs in pool.map(_job, *zip(*jobs, strict=True)):
                 records += recs
                 bar.update(1)
     bar.close()

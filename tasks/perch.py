@@ -30,9 +30,9 @@ from dm_control.rl import control
 from dm_control.utils import rewards
 
 from mjctl import assets, frames
-from mjctl.physics import FlightPhysics
 from mjctl.aero.rotor import RotorGeometry, rotor_induced_drag, surface_effect
 from mjctl.config import ConfigError
+from mjctl.physics import FlightPhysics
 
 SCENE = ("scenes", "perch_wall.xml")
 VEHICLE_PARAMS = ("quadrotor", "params.toml")

@@ -66,7 +66,7 @@ def surface_effect(geom: RotorGeometry, pos: np.ndarray, rotmat: np.ndarray, rot
         arm_world = frames.rotate(rotmat, np.broadcast_to(geom.positions_body[i], (n, 3)))
         hub = pos + arm_world
         gain = np.zeros(n)
-        for point, normal in zip(plane_points, plane_normals):
+        for point, normal in zip(plane_points, plane_normals, strict=True):
             toward = (axis * normal).sum(axis=1)  # > 0: downwash (-axis) heads into the plane
             height = ((hub - point) * normal).sum(axis=1)
             hits = (toward > 1e-6) & (height > 0.0)
