@@ -143,7 +143,7 @@ class QuadrotorCascade:
         # pitch inertia the torque acts on is J_yy + m |r_tip|^2 (about 12x J_yy here),
         # blended in with the contact confidence
         j_eff = j + self.contact[:, None] * (nom.inertia_pivot - j)
-        tau = j_eff * v_att + np.cross(omega, j * omega)
+        tau = j_eff * v_att + frames.cross(omega, j * omega)
 
         thrusts = self.mix(u1, tau)
         self._diag = {"virtual_input": np.concatenate([v_pos, v_att], axis=1), "thrust": u1[:, None],

@@ -107,6 +107,15 @@ def attitude_error(r: np.ndarray, r_des: np.ndarray) -> np.ndarray:
     return vee * scale[:, None]
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (..., 3), written out (numpy's cross is slow for small arrays)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 def sig(x: np.ndarray, a: float | np.ndarray) -> np.ndarray:
     """sig(x)^a = |x|^a sign(x), element-wise."""
     return np.abs(x) ** a * np.sign(x)

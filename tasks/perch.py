@@ -232,7 +232,7 @@ class PerchScenario:
         self.inertia_nominal_model = model.body_inertia[self.body_id].copy()
         self.mass_true = float(model.body_subtreemass[self.body_id])
         s = {name: (model.sensor(name).adr[0], model.sensor(name).dim[0])
-             for name in ("tip_wall", "body_wall", "body_floor", "gyro", "accelerometer")}
+             for name in ("tip_wall", "body_wall", "legs_wall", "body_floor", "gyro", "accelerometer")}
         self.sensor_slices = {k: slice(a, a + d) for k, (a, d) in s.items()}
         return model
 
@@ -456,7 +456,8 @@ class PerchScenario:
         return {
             "arm_contact": tip[:, 0:1] > 0.5,
             "contact_force": tip[:, 1:4].copy(),  # contact frame: normal, tangent1, tangent2 (N)
-            "body_wall": sensordata[:, self.sensor_slices["body_wall"]] > 0.5,
+            "body_wall": (sensordata[:, self.sensor_slices["body_wall"]] > 0.5)
+            | (sensordata[:, self.sensor_slices["legs_wall"]] > 0.5),
             "body_floor": sensordata[:, self.sensor_slices["body_floor"]] > 0.5,
         }
 

@@ -54,3 +54,8 @@ def test_batch_rows_equal_single_rows(rng):
     full = frames.attitude_error(r, rd)
     for k in (0, 17, 63):
         assert np.array_equal(full[k], frames.attitude_error(r[k:k + 1], rd[k:k + 1])[0])
+
+
+def test_cross_matches_numpy(rng):
+    a, b = rng.normal(size=(50, 4, 3)), rng.normal(size=(50, 4, 3))
+    np.testing.assert_allclose(frames.cross(a, b), np.cross(a, b), atol=1e-15)

@@ -53,3 +53,24 @@ def test_force_hook_runs_every_physics_step(short_overrides):
 def test_fluid_model_is_off():
     env = registry.load("perch.case1")
     assert env.physics.model.opt.density == 0 and env.physics.model.opt.viscosity == 0
+
+
+def test_divergence_ends_the_trial_with_its_data_and_spares_the_others(short_overrides):
+    """A trial whose physics blows up is 'diverged', keeps its samples, and the batch goes on."""
+    cfg = registry.config("perch.case1", short_overrides)
+    sc = registry.entry("perch.case1").scenario(cfg)
+    real = sc.wrench
+
+    def exploding(t, k, state, draws):
+        w = real(t, k, state, draws)
+        bad = (draws["seed"] == 1) & (t > 1.0)
+        w[bad, 3:] = 1e12  # an absurd torque on trial seed 1 only
+        return w
+
+    sc.wrench = exploding
+    results = runner.run_batch(sc, make("socc", sc.params, cfg.sim.control_dt_s), [0, 1, 2], "perch.case1")
+    assert results[1].status == "diverged"
+    assert 1.0 / cfg.sim.control_dt_s < results[1].length < sc.n_control
+    assert np.all(np.isfinite(results[1].arrays["time"]))
+    for r in (results[0], results[2]):
+        assert r.status in ("completed", "time_limit") and r.length == sc.n_control

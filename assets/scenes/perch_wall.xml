@@ -32,6 +32,7 @@
          normal first) -->
     <contact name="tip_wall" geom1="arm_tip" geom2="wall" data="found force" reduce="netforce"/>
     <contact name="body_wall" body1="quadrotor" geom2="wall" data="found"/>
+    <contact name="legs_wall" body1="legs" geom2="wall" data="found"/>
     <contact name="body_floor" body1="quadrotor" geom2="floor" data="found"/>
     <contact name="tip_floor" geom1="arm_tip" geom2="floor" data="found"/>
   </sensor>

@@ -59,22 +59,21 @@ def surface_effect(geom: RotorGeometry, pos: np.ndarray, rotmat: np.ndarray, rot
     Returns:
         (n, 6) world wrench about the CoM.
     """
-    n = pos.shape[0]
-    axis = rotmat[:, :, 2]  # thrust direction, world
-    wrench = np.zeros((n, 6))
-    for i in range(geom.positions_body.shape[0]):
-        arm_world = frames.rotate(rotmat, np.broadcast_to(geom.positions_body[i], (n, 3)))
-        hub = pos + arm_world
-        gain = np.zeros(n)
-        for point, normal in zip(plane_points, plane_normals, strict=True):
-            toward = (axis * normal).sum(axis=1)  # > 0: downwash (-axis) heads into the plane
-            height = ((hub - point) * normal).sum(axis=1)
-            hits = (toward > 1e-6) & (height > 0.0)
-            s = np.where(hits, height / np.where(hits, toward, 1.0), np.inf)
-            s = np.maximum(s, 0.5 * geom.radius)
-            gain += 1.0 / (1.0 - (geom.radius / (4.0 * s)) ** 2) - 1.0
-        extra = gain * np.maximum(rotor_thrust[:, i], 0.0)
-        force = axis * extra[:, None]
-        wrench[:, :3] += force
-        wrench[:, 3:] += np.cross(arm_world, force)
+    axis = rotmat[:, :, 2]  # thrust direction, world (n, 3)
+    # rotor hubs relative to the CoM, world (n, 4, 3), element-wise (no BLAS)
+    arm_world = (rotmat[:, None, :, :] * geom.positions_body[None, :, None, :]).sum(axis=3)
+    hub = pos[:, None, :] + arm_world
+    gain = np.zeros(rotor_thrust.shape)
+    for point, normal in zip(plane_points, plane_normals, strict=True):
+        toward = (axis * normal).sum(axis=1)[:, None]  # > 0: the downwash (-axis) heads into the plane
+        height = ((hub - point) * normal).sum(axis=2)
+        hits = (toward > 1e-6) & (height > 0.0)
+        s = np.where(hits, height / np.where(hits, toward, 1.0), np.inf)
+        s = np.maximum(s, 0.5 * geom.radius)
+        gain += 1.0 / (1.0 - (geom.radius / (4.0 * s)) ** 2) - 1.0
+    extra = gain * np.maximum(rotor_thrust, 0.0)  # (n, 4) N
+    force = axis[:, None, :] * extra[:, :, None]  # (n, 4, 3)
+    wrench = np.empty((pos.shape[0], 6))
+    wrench[:, :3] = force.sum(axis=1)
+    wrench[:, 3:] = frames.cross(arm_world, force).sum(axis=1)
     return wrench
