@@ -3,10 +3,14 @@
 P4's numeric gains were lost with its equations.  Instead of hand-tuning each controller, we
 fix, per channel, a bandwidth wn and damping zeta (P4's own PD analogy for SOCC-type laws:
 k1 = wn^2, k2 = 2 zeta wn) and the disturbance bounds the laws need (D >= |d|, C >= |d'|),
-and each law maps them to its constants by a fixed rule stated in its docstring.  The
-bandwidths are one decade apart from the motor lag (0.03 s -> 33 rad/s) for attitude and a
-factor 4-6 below attitude for position, the usual cascade separation; D covers P4's injected
-disturbance amplitudes with margin (Case I: 0.5 + 0.1 m/s^2, 5 + 0.5 rad/s^2).
+and each law maps them to its constants by a fixed rule stated in its docstring (see
+``mjctl.controllers`` for the mapping code).
+
+How the values were chosen, the same way for all five laws: attitude bandwidth an order
+below the motor's (1 / 0.0125 s = 80 rad/s), position a factor 6-8 below attitude (cascade
+separation); then variants of the shared tuning (D_att in {30, 100, 250}, observer factor in
+{1, 2, 4}, wn_pos in {1, 1.5, 2}) were run on perch.case1, seeds 0-3, all five controllers,
+and the variant with the most completed perches summed over all controllers was kept.
 """
 
 from __future__ import annotations
@@ -24,8 +28,8 @@ class ChannelTuning:
 
     wn: tuple = (1.5, 1.5, 2.0, 12.0, 12.0, 6.0)  # rad/s
     zeta: float = 1.0
-    # D >= |d|: P4's injected disturbances with margin (Case I: 0.5 + 0.1 m/s^2, 5 + 0.5 rad/s^2)
-    # and the unmodelled contact effects the perch leaves to the laws
+    # D >= |d|: P4's injected disturbances with margin (Case I: 0.5 + 0.1 m/s^2, 5 + 0.5 rad/s^2,
+    # x6 in position for the contact and the cascade's lag)
     disturbance_bound: tuple = (3.0, 3.0, 3.0, 30.0, 30.0, 6.0)  # m/s^2, rad/s^2
     disturbance_rate_bound: tuple = (6.0, 6.0, 6.0, 500.0, 500.0, 100.0)  # C >= |d'|: m/s^3, rad/s^3
     observer_bandwidth_factor: float = 1.0  # omega_o = factor * wn for observers and boundary layers
