@@ -8,9 +8,11 @@ and each law maps them to its constants by a fixed rule stated in its docstring 
 
 How the values were chosen, the same way for all five laws: attitude bandwidth an order
 below the motor's (1 / 0.0125 s = 80 rad/s), position a factor 6-8 below attitude (cascade
-separation); then variants of the shared tuning (D_att in {30, 100, 250}, observer factor in
-{1, 2, 4}, wn_pos in {1, 1.5, 2}) were run on perch.case1, seeds 0-3, all five controllers,
-and the variant with the most completed perches summed over all controllers was kept.
+separation); then variants of the shared tuning (D_att 30 / 100 / 250, observer factor
+1 / 2 / 4, wn_pos 1 / 1.5 / 2) were run on perch.case1, seeds 0-3, with all five controllers,
+judged by completed perches summed over all controllers, never per controller.  Honest
+caveat: those runs were made while the perching mode of the cascade was still changing, so
+they are not one clean grid on the final code; rerunning that grid is an open item.
 """
 
 from __future__ import annotations
