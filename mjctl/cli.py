@@ -1,4 +1,4 @@
-"""``mjctl`` command line: list, run, compare."""
+"""``mjctl`` command line: list, run, compare, render."""
 
 from __future__ import annotations
 
@@ -79,6 +79,20 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _cmd_render(args) -> int:
+    from mjctl.render import render_video
+
+    try:
+        w, h = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--size {args.size!r}: expected WIDTHxHEIGHT, e.g. 1280x720") from None
+    t0 = time.perf_counter()
+    path, n = render_video([args.file, *args.compare], args.output, camera=args.camera, size=(w, h), fps=args.fps,
+                           quality=args.quality, progress=not args.quiet)
+    print(f"{path}: {n} frames at {args.fps:g} fps ({time.perf_counter() - t0:.1f} s wall)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mjctl", description="MuJoCo flight-control sandbox")
     sub = p.add_subparsers(dest="command", required=True)
@@ -109,6 +123,16 @@ def build_parser() -> argparse.ArgumentParser:
                       help="sample rate of the trajectory files (metrics always use every control sample)")
     cmp_.add_argument("--quiet", action="store_true")
     cmp_.set_defaults(func=_cmd_compare)
+    ren = sub.add_parser("render", help="offscreen MP4 of a trajectory (EGL), or several side by side")
+    ren.add_argument("file")
+    ren.add_argument("--compare", nargs="*", default=[], metavar="FILE2")
+    ren.add_argument("-o", "--output", default="run.mp4")
+    ren.add_argument("--camera", default="track")
+    ren.add_argument("--size", default="1280x720")
+    ren.add_argument("--fps", type=float, default=30.0)
+    ren.add_argument("--quality", default="fast", choices=("fast", "full"))
+    ren.add_argument("--quiet", action="store_true")
+    ren.set_defaults(func=_cmd_render)
     return p
 
 
@@ -116,11 +140,12 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     from mjctl.config import ConfigError
     from mjctl.registry import UnknownNameError
+    from mjctl.render import RenderError
     from mjctl.trajectory import TrajectoryError
 
     try:
         return args.func(args)
-    except (UnknownNameError, ConfigError, TrajectoryError, ValueError) as exc:
+    except (UnknownNameError, ConfigError, TrajectoryError, RenderError, ValueError) as exc:
         print(f"mjctl: error: {exc}", file=sys.stderr)
         return 2
 

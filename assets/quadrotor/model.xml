@@ -9,7 +9,7 @@
       <geom contype="0" conaffinity="0" group="2" density="0"/>
     </default>
     <default class="quad_collision">
-      <geom group="3" density="0" friction="0.6 0.005 0.0001"/>
+      <geom group="1" density="0" friction="0.6 0.005 0.0001"/>
     </default>
     <default class="rotor">
       <!-- thrust along the rotor site's z, reaction torque about it; first-order motor lag -->
@@ -38,7 +38,7 @@
       <site name="rotor2" pos="-0.032527 -0.032527 0.012"/>
       <site name="rotor3" pos="-0.032527 0.032527 0.012"/>
       <site name="rotor4" pos="0.032527 0.032527 0.012"/>
-      <camera name="track" mode="trackcom" pos="-0.55 -0.75 0.30" xyaxes="0.81 -0.59 0 0.2 0.28 0.94" fovy="50"/>
+      <camera name="track" mode="trackcom" pos="-0.30 -0.40 0.15" xyaxes="0.8 -0.6 0 0.172 0.23 0.958" fovy="50"/>
       <!-- support arm: welded child body (its mass is in the parent's inertial) so that contact
            sensors can tell the arm tip from the airframe -->
       <body name="arm">
