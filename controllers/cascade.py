@@ -87,9 +87,9 @@ class QuadrotorCascade:
         lim = nom.g * np.tan(TILT_MAX)
         v_pos = np.clip(v_pos, [-lim, -lim, -0.6 * nom.g], [lim, lim, 0.9 * nom.g])
         # perching: the wall holds the position (static friction makes it uncontrollable by
-        # thrust, and a law would wind up against it), so the translational loops hand over
-        # contact confidence: the touch switch low-passed (CONTACT_FILTER_S), so a flicker of
-        # the switch never toggles the models below
+        # thrust, and a law would wind up against it), so the translational loops hand over,
+        # driven by a contact confidence: the touch switch low-passed (CONTACT_FILTER_S), so
+        # that a flicker of the switch never toggles the models below
         switch = obs["arm_contact"][:, 0] if "arm_contact" in obs else np.zeros(n)
         a = self.dt / (CONTACT_FILTER_S + self.dt)
         self.contact = np.where(perching, self.contact + a * (switch - self.contact), 0.0)

@@ -8,11 +8,23 @@ and each law maps them to its constants by a fixed rule stated in its docstring 
 
 How the values were chosen, the same way for all five laws: attitude bandwidth an order
 below the motor's (1 / 0.0125 s = 80 rad/s), position a factor 6-8 below attitude (cascade
-separation); then variants of the shared tuning (D_att 30 / 100 / 250, observer factor
-1 / 2 / 4, wn_pos 1 / 1.5 / 2) were run on perch.case1, seeds 0-3, with all five controllers,
-judged by completed perches summed over all controllers, never per controller.  Honest
-caveat: those runs were made while the perching mode of the cascade was still changing, so
-they are not one clean grid on the final code; rerunning that grid is an open item.
+separation); then a grid over the shared tuning on the final code, perch.case1 seeds 0-3,
+all five controllers, judged by completed perches summed over the controllers (of 20):
+
+    wn_pos (x,y,z)  D_att  observer factor   completed   strict (once, < 1 deg, < 1 cm)
+    1.5, 1.5, 2      30        1                18          7      <- kept
+    1.5, 1.5, 2      30        2                18          6
+    1.5, 1.5, 2     100        1 / 2            18          4 / 2
+    2, 2, 3          30        1                18          8
+    2, 2, 3          30        2                18          6
+    2, 2, 3         100        1 / 2            17          2 / 2
+
+Six variants tie on completed perches.  The strict count would pick wn_pos = (2, 2, 3), but
+there ASOCC's seed-0 perch slides 1.5 cm (the issue's acceptance asks < 1 cm), so we kept the
+row marked; this is a judgement call, stated here rather than hidden.  The completed counts
+come from ``mjctl compare perch.case1 --controllers asocc,socc,stsmc,tsmc,apid --trials 4
+--gain wn=2,2,3,12,12,6 --gain disturbance_bound=3,3,3,30,30,6`` and so on (completed = 4 -
+failed); the strict column applies the checks of tests/test_perching.py to every trial.
 """
 
 from __future__ import annotations

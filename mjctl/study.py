@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import traceback
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
@@ -205,6 +204,3 @@ def write_outputs(out: Path, task: str, summary: dict, records: list[TrialRecord
     except Exception as exc:  # figures never cost the numbers
         (out / "figures_error.txt").write_text(f"{type(exc).__name__}: {exc}\n")
 
-
-def default_workers() -> int:
-    return max(1, min(2, os.cpu_count() or 1))

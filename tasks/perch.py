@@ -42,7 +42,6 @@ STATUS_COMPLETED = "completed"  # time limit reached with the arm tip on the wal
 STATUS_TIME_LIMIT = "time_limit"  # time limit reached without being perched
 STATUS_CRASHED = "crashed"  # airframe (not the arm tip) touched the wall or the floor
 STATUS_DIVERGED = "diverged"  # non-finite or runaway state, or MuJoCo reset an unstable step
-STATUSES = (STATUS_RUNNING, STATUS_COMPLETED, STATUS_TIME_LIMIT, STATUS_CRASHED, STATUS_DIVERGED)
 
 ERROR_CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 

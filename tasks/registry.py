@@ -22,17 +22,16 @@ class TaskEntry:
     default_config: Callable[[], Any]
     scenario: type
     environment: Callable[..., Any]
-    controller_tag: str
     paper_metrics: dict | None = None  # {controller: {channel: (IAE, ISE, ITAE, MSE, RMSE)}}
 
 
-def _register(name: str, default_config, scenario, environment, tag: str, tags=(), paper=None):
-    entry = TaskEntry(name, default_config, scenario, environment, tag, paper)
+def _register(name: str, default_config, scenario, environment, tags=(), paper=None):
+    entry = TaskEntry(name, default_config, scenario, environment, paper)
     TASKS.add(name, tags=tags)(lambda: entry)
 
 
-_register("perch.case1", perch.default_case1, perch.PerchScenario, perch.make_environment, "perch", ("P4", "perch"))
-_register("perch.case2", perch.default_case2, perch.PerchScenario, perch.make_environment, "perch", ("P4", "perch"),
+_register("perch.case1", perch.default_case1, perch.PerchScenario, perch.make_environment, ("P4", "perch"))
+_register("perch.case2", perch.default_case2, perch.PerchScenario, perch.make_environment, ("P4", "perch"),
           paper=perch.PAPER_METRICS_P4)
 
 
