@@ -1,4 +1,4 @@
-"""``mjctl`` command line: list, run, compare, render."""
+"""``mjctl`` command line: list, run, compare, render, bench."""
 
 from __future__ import annotations
 
@@ -93,6 +93,17 @@ def _cmd_render(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from mjctl.bench import bench, format_report
+
+    result = bench(args.task, args.trials, controller=args.controller, duration_s=args.duration, overrides=args.set)
+    print(format_report(result))
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mjctl", description="MuJoCo flight-control sandbox")
     sub = p.add_subparsers(dest="command", required=True)
@@ -133,6 +144,14 @@ def build_parser() -> argparse.ArgumentParser:
     ren.add_argument("--quality", default="fast", choices=("fast", "full"))
     ren.add_argument("--quiet", action="store_true")
     ren.set_defaults(func=_cmd_render)
+    bn = sub.add_parser("bench", help="closed-loop throughput against bare MuJoCo, side by side")
+    bn.add_argument("--task", default="perch.case2")
+    bn.add_argument("--trials", type=int, default=100)
+    bn.add_argument("--controller", default="asocc")
+    bn.add_argument("--duration", type=float, default=3.0, help="episode length, s")
+    bn.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    bn.add_argument("--json", default=None)
+    bn.set_defaults(func=_cmd_bench)
     return p
 
 

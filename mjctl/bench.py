@@ -1,0 +1,92 @@
+"""``mjctl bench``: throughput of our closed loop against bare MuJoCo, side by side.
+
+Measured in one process, on the same compiled scene and the same N:
+  (a) bare physics bound: ``Batch.step(nstep=K)`` open loop (hover thrust, no Python per step);
+  (b) our full closed loop through the lock-step batch runner (controller, force models,
+      disturbances, noise, logging);
+  (c) one episode through the dm-control environment.
+Ratios b/a and c/a are what to compare across machines, never the absolute numbers.
+"""
+
+from __future__ import annotations
+
+import resource
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from mjctl import runner, trajectory
+
+
+def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc", duration_s: float = 3.0,
+          overrides: list[str] | None = None) -> dict:
+    """Run (a), (b), (c) and return the numbers (the ``--json`` contract plus details)."""
+    from mjctl.controllers import make
+    from mjctl.tasks import registry
+
+    if trials < 1:
+        raise ValueError(f"--trials must be >= 1, got {trials}")
+    # a short episode that still covers the phases: staging, approach, a little perching
+    p = duration_s
+    short = [f"perch.duration_s={p}", f"perch.staging_end_s={0.4 * p}", f"perch.approach_end_s={0.8 * p}",
+             f"perch.climb_ramp_s={0.3 * p}", f"perch.approach_ramp_s={0.3 * p}"]
+    overrides = short + list(overrides or [])
+    cfg = registry.config(task, overrides)
+    entry = registry.entry(task)
+    scenario = entry.scenario(cfg)
+    model = scenario.build_model()
+    n_physics = scenario.n_control * scenario.n_sub
+
+    # (a) bare physics: the same scene, hover thrust, one call for all steps
+    batch = mujoco.batch.Batch(model, nsim=trials)
+    batch.reset()
+    batch.bind("qpos")[:] = scenario.initial_qpos(trials)
+    batch.bind("ctrl")[:] = scenario.mass_true * 9.81 / 4
+    batch.forward()
+    t0 = time.perf_counter()
+    batch.step(nstep=n_physics)
+    bare = trials * n_physics / (time.perf_counter() - t0)
+
+    # (b) our closed loop, N trials in lock-step
+    ctrl = make(controller, scenario.params, cfg.sim.control_dt_s)
+    t0 = time.perf_counter()
+    results = runner.run_batch(scenario, ctrl, np.arange(trials), task_name=task)
+    wall_b = time.perf_counter() - t0
+    batch_rate = sum(r.length for r in results) * scenario.n_sub / wall_b
+    with tempfile.TemporaryDirectory() as tmp:
+        size = trajectory.save(Path(tmp) / "t.npz", results[0].arrays, results[0].meta).stat().st_size
+
+    # (c) one episode through dm-control
+    env = registry.load(task, seed=0, overrides=overrides)
+    ctrl1 = make(controller, scenario.params, cfg.sim.control_dt_s)
+    t0 = time.perf_counter()
+    one = runner.run_episode(env, ctrl1, task)
+    wall_c = time.perf_counter() - t0
+    episode_rate = one.length * scenario.n_sub / wall_c
+
+    dt = cfg.sim.physics_dt_s
+    return {"task": task, "trials": trials, "bare_steps_per_s": bare, "batch_steps_per_s": batch_rate,
+            "episode_steps_per_s": episode_rate, "batch_over_bare": batch_rate / bare,
+            "episode_over_bare": episode_rate / bare, "controller": controller, "duration_s": duration_s,
+            "physics_dt_s": dt, "control_dt_s": cfg.sim.control_dt_s,
+            "realtime_factor": {"bare": bare * dt, "batch": batch_rate * dt, "episode": episode_rate * dt},
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+            "bytes_per_trial_full_rate": size}
+
+
+def format_report(r: dict) -> str:
+    rtf = r["realtime_factor"]
+    return "\n".join([
+        f"{r['task']}, N = {r['trials']}, {r['duration_s']:g} s episodes, physics {1 / r['physics_dt_s']:.0f} Hz, "
+        f"control {1 / r['control_dt_s']:.0f} Hz, controller {r['controller']}",
+        f"  (a) bare Batch.step, open loop : {r['bare_steps_per_s']:12.0f} physics steps/s  (x{rtf['bare']:.0f} real time)",
+        f"  (b) our closed loop, batch     : {r['batch_steps_per_s']:12.0f} physics steps/s  (x{rtf['batch']:.1f} real time)"
+        f"   b/a = {r['batch_over_bare']:.3f}",
+        f"  (c) one dm-control episode     : {r['episode_steps_per_s']:12.0f} physics steps/s  (x{rtf['episode']:.2f} real time)"
+        f"   c/a = {r['episode_over_bare']:.4f}",
+        f"  peak memory {r['peak_rss_mb']:.0f} MB; one trajectory at the control rate {r['bytes_per_trial_full_rate'] / 1e6:.1f} MB",
+    ])
