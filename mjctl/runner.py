@@ -42,13 +42,17 @@ class _Recorder:
 
     def __init__(self):
         self.samples: list[dict[str, np.ndarray]] = []
+        self._stacked: dict[str, np.ndarray] | None = None
 
     def add(self, sample: dict[str, np.ndarray]) -> None:
         self.samples.append({k: np.array(v, dtype=float, copy=True) for k, v in sample.items()})
+        self._stacked = None
 
     def trial(self, i: int, length: int) -> dict[str, np.ndarray]:
-        keys = self.samples[0].keys() if self.samples else []
-        return {k: np.stack([s[k][i] for s in self.samples[:length]]) for k in keys}
+        if self._stacked is None:  # stack each channel once: (K, n, ...)
+            keys = self.samples[0].keys() if self.samples else []
+            self._stacked = {k: np.stack([s[k] for s in self.samples]) for k in keys}
+        return {k: np.ascontiguousarray(v[:length, i]) for k, v in self._stacked.items()}
 
 
 def _sample(scenario, k, t, time_now, state, sensordata, obs, ref, cmd, diag, draws) -> dict[str, np.ndarray]:
