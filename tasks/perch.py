@@ -9,10 +9,11 @@ code path and trial k of a batch equals a single episode with seed k.
 
 Phase timing and set points (P4 Case I/II text lost the numbers; ours, documented in the
 README): staging 0-4 s climbs from the floor to (0, 0, 1 m); approach 4-8 s flies to the
-stand-off where the arm tip is ``gap_m`` from the wall; perching 8-14 s flies the tip onto
+stand-off where the arm tip is ``gap_m`` from the wall; perching 8-14 s creeps the tip onto
 the wall and, from the first touch, brings the pitch reference from level to the perching
-angle (critically damped, 95 % in ``pitch_ramp_s``) while the thrust presses the arm on.  Set-point changes
-are quintic ramps too.
+angle (critically damped, 95 % in ``pitch_ramp_s``) while the thrust presses the arm on.
+Set-point changes are quintic ramps.  The controllers' perching mode (how the cascade hands
+the position over to the wall) is in :mod:`mjctl.controllers.cascade`.
 """
 
 from __future__ import annotations
