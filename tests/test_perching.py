@@ -41,3 +41,18 @@ def test_the_airframe_never_touches_and_contact_force_is_physical(perch_run):
     weight = sc.mass_true * 9.81
     late = a["time"] > a["time"][-1] - 2.0
     assert np.all(normal[on & late] > 0.1 * weight) and np.all(normal[on & late] < 2.0 * weight)
+
+
+@pytest.mark.parametrize("controller", ["tsmc", "asocc"])
+def test_perching_at_90_degrees_has_no_euler_singularity(controller):
+    """The perching pitch may be 90 deg, where Z-Y-X Euler angles lock: commands and errors stay
+    finite for every law; TSMC even holds the vertical perch (ASOCC does not: see README)."""
+    cfg = registry.config("perch.case1", ["perch.angle_deg=90"])
+    sc = registry.entry("perch.case1").scenario(cfg)
+    r = run_batch(sc, make(controller, sc.params, cfg.sim.control_dt_s), [0], "perch.case1")[0]
+    a = r.arrays
+    assert r.status in ("completed", "crashed", "time_limit")
+    assert np.isfinite(a["ctrl"]).all() and np.isfinite(a["err/pitch"]).all() and np.isfinite(a["diag/torque"]).all()
+    assert np.rad2deg(a["ref/pitch"][:, 0]).max() > 85.0  # well into the gimbal-lock region
+    if controller == "tsmc":
+        assert r.status == "completed" and abs(np.rad2deg(a["err/pitch"][-1])) < 1.0
