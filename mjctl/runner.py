@@ -99,7 +99,7 @@ def run_episode(env, controller, task_name: str = "") -> TrialResult:
         ref = {key[4:]: v for key, v in batched.items() if key.startswith("ref_")}
         cmd = controller(t, obs, ref)
         d = physics.data
-        recorder.add(_sample(sc, k, np.array([t]), np.array([d.time]), task._state(physics), d.sensordata[None],
+        recorder.add(_sample(sc, k, np.array([t]), np.array([d.time]), task.state(physics), d.sensordata[None],
                              obs, ref, cmd, controller.diagnostics(), task.draws))
         try:
             timestep = env.step(cmd[0])

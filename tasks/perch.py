@@ -515,13 +515,14 @@ class PerchTask(control.Task):
         self.k = 0
         self.status = STATUS_RUNNING
 
-    def _state(self, physics) -> dict[str, np.ndarray]:
+    def state(self, physics) -> dict[str, np.ndarray]:
+        """The physics' state as the scenario's (1, ...) views (see ``state_views``)."""
         d = physics.data
         return self.scenario.state_views(d.qpos[None], d.qvel[None], d.act[None])
 
     def _apply_forces(self, physics) -> None:
         d = physics.data
-        wrench = self.scenario.wrench(np.array([d.time]), self.k, self._state(physics), self.draws)
+        wrench = self.scenario.wrench(np.array([d.time]), self.k, self.state(physics), self.draws)
         d.xfrc_applied[self.scenario.body_id] = wrench[0]
 
     def before_step(self, action, physics) -> None:
@@ -530,7 +531,7 @@ class PerchTask(control.Task):
     def after_step(self, physics) -> None:
         self.k += 1
         sc = self.scenario
-        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, self._state(physics),
+        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, self.state(physics),
                           sc.contact(physics.data.sensordata[None]), self.draws)
 
     def action_spec(self, physics):
@@ -539,7 +540,7 @@ class PerchTask(control.Task):
     def observation_dict(self, physics) -> dict[str, np.ndarray]:
         """The observation with its batch axis (1, k), as the controllers take it."""
         sc = self.scenario
-        obs = sc.observe(self.k, self._state(physics), self.draws, physics.data.sensordata[None])
+        obs = sc.observe(self.k, self.state(physics), self.draws, physics.data.sensordata[None])
         ref = sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws)
         return {**obs, **{"ref_" + key: v for key, v in ref.items()}, "time": np.array([[physics.data.time]])}
 
@@ -548,7 +549,7 @@ class PerchTask(control.Task):
 
     def get_reward(self, physics) -> float:
         sc = self.scenario
-        err = sc.errors(self._state(physics), sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))[0]
+        err = sc.errors(self.state(physics), sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))[0]
         pos = rewards.tolerance(float(np.linalg.norm(err[:3])), bounds=(0.0, 0.02), margin=0.5)
         att = rewards.tolerance(float(np.linalg.norm(err[3:])), bounds=(0.0, 0.02), margin=0.5)
         return float(pos * att)
@@ -557,19 +558,12 @@ class PerchTask(control.Task):
         sc = self.scenario
         t = self.k * sc.cfg.sim.control_dt_s
         contact = sc.contact(physics.data.sensordata[None])
-        status = sc.status(t, self._state(physics), np.array([physics.data.time]), contact,
+        status = sc.status(t, self.state(physics), np.array([physics.data.time]), contact,
                            last=self.k >= sc.n_control)[0]
         self.status = status
         if status == STATUS_RUNNING:
             return None
         return 1.0 if status in (STATUS_COMPLETED, STATUS_TIME_LIMIT) else 0.0
-
-
-def split_observation(obs: dict[str, np.ndarray]) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """(obs, ref) for a controller from a task observation (batched (n, k) arrays)."""
-    state = {k: v for k, v in obs.items() if not k.startswith("ref_") and k != "time"}
-    ref = {k[4:]: v for k, v in obs.items() if k.startswith("ref_")}
-    return state, ref
 
 
 def make_environment(cfg: PerchTaskConfig, seed: int = 0) -> control.Environment:
