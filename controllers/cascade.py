@@ -45,7 +45,9 @@ class NominalQuadrotor:
         self.allocation_inv = np.linalg.inv(self.allocation)
         tip = np.asarray(params["arm"]["tip_body_m"], float)
         self.tip_slope = float(tip[2] / tip[0])  # z_t / x_t of the arm tip
-        self.inertia_pivot = self.inertia + np.array([0.0, self.mass * (tip[0] ** 2 + tip[2] ** 2), 0.0])
+        # inertia about the arm tip (parallel axes): roll, pitch and yaw all pivot there
+        self.inertia_pivot = self.inertia + self.mass * np.array(
+            [tip[1] ** 2 + tip[2] ** 2, tip[0] ** 2 + tip[2] ** 2, tip[0] ** 2 + tip[1] ** 2])
 
 
 class QuadrotorCascade:
@@ -140,7 +142,7 @@ class QuadrotorCascade:
         v_att[:, 1] += np.where(perching, ref["pitch_acc"][:, 0], 0.0)
         j = nom.inertia
         # with the arm on the wall the vehicle pitches about the tip's contact line, so the
-        # pitch inertia the torque acts on is J_yy + m |r_tip|^2 (about 12x J_yy here),
+        # inertia the torques act on is the one about the tip (pitch: about 12x J_yy here),
         # blended in with the contact confidence
         j_eff = j + self.contact[:, None] * (nom.inertia_pivot - j)
         tau = j_eff * v_att + frames.cross(omega, j * omega)
