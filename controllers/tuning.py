@@ -25,6 +25,9 @@ row marked; this is a judgement call, stated here rather than hidden.  The compl
 come from ``mjctl compare perch.case1 --controllers asocc,socc,stsmc,tsmc,apid --trials 4
 --gain wn=2,2,3,12,12,6 --gain disturbance_bound=3,3,3,30,30,6`` and so on (completed = 4 -
 failed); the strict column applies the checks of tests/test_perching.py to every trial.
+The grid ran before the perched roll and yaw axes used the inertia about the tip (the
+cascade's last change); the kept row on the final code: 18 completed, 7 strict (ASOCC 3 of
+4, TSMC 4 of 4), and 100 of 100 completed for the four sliding-mode laws in Case II.
 """
 
 from __future__ import annotations
