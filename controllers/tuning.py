@@ -21,10 +21,10 @@ all five controllers, judged by completed perches summed over the controllers (o
 
 Six variants tie on completed perches.  The strict count would pick wn_pos = (2, 2, 3), but
 there ASOCC's seed-0 perch slides 1.5 cm (the issue's acceptance asks < 1 cm), so we kept the
-row marked; this is a judgement call, stated here rather than hidden.  The completed counts
-come from ``mjctl compare perch.case1 --controllers asocc,socc,stsmc,tsmc,apid --trials 4
---gain wn=2,2,3,12,12,6 --gain disturbance_bound=3,3,3,30,30,6`` and so on (completed = 4 -
-failed); the strict column applies the checks of tests/test_perching.py to every trial.
+row marked; this is a judgement call, stated here rather than hidden.  Both columns come
+from ``scripts/perch_acceptance.py perch.case1 --trials 4 --gain wn=2,2,3,12,12,6 --gain
+disturbance_bound=3,3,3,30,30,6 --gain observer_bandwidth_factor=1`` (and so on), which
+applies :func:`mjctl.tasks.perch.perch_acceptance`, the checks of tests/test_perching.py.
 The grid ran before the perched roll and yaw axes used the inertia about the tip (the
 cascade's last change); the kept row on the final code: 18 completed, 7 strict (ASOCC 3 of
 4, TSMC 4 of 4), and 100 of 100 completed for the four sliding-mode laws in Case II.

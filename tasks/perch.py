@@ -594,3 +594,25 @@ PAPER_METRICS_P4: dict[str, dict[str, tuple[float, float, float, float, float]]]
               "z": (0.899, 0.647, 0.585, 0.032, 0.180), "roll": (0.232, 0.010, 0.991, 0.001, 0.023),
               "pitch": (0.211, 0.021, 1.461, 0.001, 0.033), "yaw": (0.320, 0.044, 0.319, 0.002, 0.047)},
 }
+
+
+def perch_acceptance(scenario: PerchScenario, arrays: dict[str, np.ndarray], status: str) -> dict:
+    """The perching acceptance checks of one trial (the issue's criteria).
+
+    Touched once and stayed (tip gap below 0.5 mm, soft-contact penetration scale, from the
+    first touch to the end), final pitch error in degrees, tip displacement on the wall since
+    the first touch in metres, and ``ok`` when completed, stayed, |pitch error| < 1 deg and
+    slide < 1 cm.
+    """
+    touching = arrays["truth/tip_gap"] < 5e-4
+    if not touching.any():
+        return {"touched": False, "stayed": False, "pitch_error_deg": float("nan"), "slide_m": float("nan"), "ok": False}
+    first = int(np.argmax(touching))
+    rot = frames.quat_to_rotmat(arrays["qpos"][:, 3:7])
+    tip = arrays["qpos"][:, :3] + frames.rotate(rot, np.broadcast_to(scenario.tip_body, rot.shape[:2]))
+    out = {"touched": True, "first_touch_s": float(arrays["time"][first]), "stayed": bool(touching[first:].all()),
+           "pitch_error_deg": float(np.rad2deg(arrays["err/pitch"][-1])),
+           "slide_m": float(np.linalg.norm(tip[first:] - tip[first], axis=1).max())}
+    out["ok"] = (status == STATUS_COMPLETED and out["stayed"] and abs(out["pitch_error_deg"]) < 1.0
+                 and out["slide_m"] < 0.01)
+    return out

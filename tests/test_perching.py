@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from mjctl import frames
 from mjctl.controllers import make
 from mjctl.runner import run_batch
 from mjctl.tasks import registry
+from mjctl.tasks.perch import perch_acceptance
 
 
 @pytest.fixture(scope="module")
@@ -20,16 +20,24 @@ def test_asocc_perches_and_holds(perch_run):
     sc, r = perch_run
     a = r.arrays
     assert r.status == "completed"
-    touching = a["truth/tip_gap"] < 5e-4  # within soft-contact penetration of the wall
-    first = int(np.argmax(touching))
-    assert touching.any() and a["time"][first] > sc.cfg.perch.approach_end_s
-    assert touching[first:].all(), "the arm tip left the wall after the first touch"
+    check = perch_acceptance(sc, a, r.status)
+    assert check["touched"] and check["first_touch_s"] > sc.cfg.perch.approach_end_s
+    assert check["stayed"], "the arm tip left the wall after the first touch"
     assert a["truth/arm_contact"][-1] > 0.5
-    assert abs(np.rad2deg(a["err/pitch"][-1])) < 1.0
-    rot = frames.quat_to_rotmat(a["qpos"][:, 3:7])
-    tip = a["qpos"][:, :3] + frames.rotate(rot, np.broadcast_to(sc.tip_body, rot.shape[:2]))
-    slide = np.linalg.norm(tip[first:] - tip[first], axis=1).max()
-    assert slide < 0.01, f"the arm tip slid {slide * 100:.1f} cm on the wall"
+    assert abs(check["pitch_error_deg"]) < 1.0
+    assert check["slide_m"] < 0.01, f"the arm tip slid {check['slide_m'] * 100:.1f} cm on the wall"
+    assert check["ok"]
+
+
+def test_acceptance_check_catches_a_tip_that_leaves_the_wall(perch_run):
+    sc, r = perch_run
+    a = dict(r.arrays)
+    gap = a["truth/tip_gap"].copy()
+    first = int(np.argmax(gap < 5e-4))
+    gap[first + 100: first + 150] = 2e-3  # a 0.1 s, 2 mm separation
+    a["truth/tip_gap"] = gap
+    check = perch_acceptance(sc, a, r.status)
+    assert not check["stayed"] and not check["ok"]
 
 
 def test_the_airframe_never_touches_and_contact_force_is_physical(perch_run):
