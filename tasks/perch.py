@@ -198,14 +198,16 @@ class PerchScenario:
         )
         self.tip_body = np.asarray(self.params["arm"]["tip_body_m"], float)
         self.tip_half_size = np.asarray(self.params["arm"]["tip_half_size_m"], float)
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+        self._tip_corners = self.tip_body + signs * self.tip_half_size  # (8, 3) body frame
         self.n_sub = int(round(cfg.sim.control_dt_s / cfg.sim.physics_dt_s))
         self.n_control = int(round(cfg.perch.duration_s / cfg.sim.control_dt_s))
         inc = np.deg2rad(cfg.wall.inclination_deg)
         self.wall_normal = np.array([-np.sin(inc), 0.0, np.cos(inc)])  # toward the vehicle
         self.wall_point = np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])
-        self.x_approach = self._com_x_touching(0.0, cfg.perch.gap_m)
-        self.x_touch = self._com_x_touching(0.0, -PRESS_DEPTH_M)
-        self.x_perch = float(self.perch_x(np.array([np.deg2rad(cfg.perch.angle_deg)]))[0])
+        self.x_approach = float(self.perch_x(0.0, clearance=cfg.perch.gap_m))
+        self.x_touch = float(self.perch_x(0.0, clearance=-PRESS_DEPTH_M))
+        self.x_perch = float(self.perch_x(np.deg2rad(cfg.perch.angle_deg)))
 
     # ---------------------------------------------------------------- the model
     @cached_property
@@ -235,15 +237,6 @@ class PerchScenario:
              for name in ("tip_wall", "body_wall", "legs_wall", "body_floor", "gyro", "accelerometer")}
         self.sensor_slices = {k: slice(a, a + d) for k, (a, d) in s.items()}
         return model
-
-    def _com_x_touching(self, pitch: float, clearance: float) -> float:
-        """CoM x at perch altitude where the arm tip's surface is ``clearance`` from the wall."""
-        r = frames.euler_zyx_to_rotmat(np.array([[0.0, pitch, 0.0]]))[0]
-        tip = r @ self.tip_body
-        n, w = self.wall_normal, self.wall_point
-        # n . (p + tip - w) = support + clearance with p = (x, 0, altitude)
-        support = self.tip_support(np.array([pitch]))[0]
-        return float((support + clearance + n @ w - n[2] * self.cfg.perch.altitude_m - n @ tip) / n[0])
 
     def tip_support(self, pitch: np.ndarray) -> np.ndarray:
         """Extent (n,) m of the tip box along the wall normal at ``pitch`` (no roll, no yaw)."""
@@ -355,14 +348,17 @@ class PerchScenario:
             tip_z = self.cfg.perch.altitude_m + z_t
         return tip_z - (z_t * np.cos(pitch) - x_t * np.sin(pitch)), x_t * np.cos(pitch) + z_t * np.sin(pitch)
 
-    def perch_x(self, pitch: np.ndarray, tip_z: np.ndarray | float | None = None) -> np.ndarray:
-        """CoM x (n,) m with the arm tip on the wall at ``pitch`` and the CoM at perch height."""
+    def perch_x(self, pitch: np.ndarray | float, tip_z: np.ndarray | float | None = None,
+                clearance: float = 0.0) -> np.ndarray:
+        """CoM x (n,) m at which the arm tip box, its centre at height ``tip_z`` (default: where
+        the level approach puts it), is ``clearance`` from the wall plane at ``pitch``."""
+        pitch = np.asarray(pitch, float)
+        if tip_z is None:
+            tip_z = self.cfg.perch.altitude_m + self.tip_body[2]
         n, w = self.wall_normal, self.wall_point
-        z, _ = self.perch_height(pitch, tip_z)
-        tip_x = self.tip_body[0] * np.cos(pitch) + self.tip_body[2] * np.sin(pitch)
-        tip_z = -self.tip_body[0] * np.sin(pitch) + self.tip_body[2] * np.cos(pitch)
-        # n . (p + tip - w) = tip radius, p = (x, 0, z)
-        return (self.tip_support(pitch) + n @ w - n[2] * (z + tip_z) - n[0] * tip_x) / n[0]
+        tip_dx = self.tip_body[0] * np.cos(pitch) + self.tip_body[2] * np.sin(pitch)  # tip centre - CoM, world x
+        # n . (tip centre - w) = support + clearance, tip centre = (x + tip_dx, 0, tip_z)
+        return (self.tip_support(pitch) + clearance + n @ w - n[2] * tip_z - n[0] * tip_dx) / n[0]
 
     def update_mission(self, t: float, state: dict[str, np.ndarray], contact: dict[str, np.ndarray],
                        draws: dict[str, np.ndarray]) -> None:
@@ -440,15 +436,8 @@ class PerchScenario:
         (which flickers at the 0.1 mm scale of soft-contact penetration).
         """
         rot = frames.quat_to_rotmat(state["quat"])
-        gaps = []
-        h = self.tip_half_size
-        for sx in (-1, 1):
-            for sy in (-1, 1):
-                for sz in (-1, 1):
-                    corner = self.tip_body + h * [sx, sy, sz]
-                    world = state["pos"] + frames.rotate(rot, np.broadcast_to(corner, rot.shape[:2]))
-                    gaps.append(((world - self.wall_point) * self.wall_normal).sum(axis=1))
-        return np.min(gaps, axis=0)
+        world = state["pos"][:, None, :] + (rot[:, None, :, :] * self._tip_corners[None, :, None, :]).sum(axis=3)
+        return ((world - self.wall_point) * self.wall_normal).sum(axis=2).min(axis=1)
 
     def contact(self, sensordata: np.ndarray) -> dict[str, np.ndarray]:
         """True contact channels from the scene's contact sensors."""

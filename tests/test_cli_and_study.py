@@ -78,8 +78,7 @@ def test_a_failing_trial_never_loses_the_others(tmp_path, short_overrides, monke
     assert len(rows) == 4 and "injected failure" in rows[2]
 
 
-@pytest.mark.parametrize("trials", [1])
-def test_cli_list(capsys, trials):
+def test_cli_list(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     assert "perch.case2" in out and "asocc" in out
