@@ -28,6 +28,11 @@ CONTACT_FILTER_S = 0.3
 TILT_MAX = np.deg2rad(35.0)
 
 
+def _unit_clip(x: np.ndarray) -> np.ndarray:
+    """x limited to [-1, 1] (np.clip's Python wrapper costs more than the work here)."""
+    return np.minimum(np.maximum(x, -1.0), 1.0)
+
+
 class NominalQuadrotor:
     """Nominal parameters from the vehicle's params.toml (what the controller may know)."""
 
@@ -67,6 +72,9 @@ class QuadrotorCascade:
         self.dt = float(dt)
         self.n = 0
         self._diag: dict[str, np.ndarray] = {}
+        lim = self.nominal.g * np.tan(TILT_MAX)  # virtual acceleration limits, m/s^2
+        self._v_pos_min = np.array([-lim, -lim, -0.6 * self.nominal.g])
+        self._v_pos_max = np.array([lim, lim, 0.9 * self.nominal.g])
 
     def reset(self, n: int = 1) -> None:
         self.n = n
@@ -80,14 +88,12 @@ class QuadrotorCascade:
         n = obs["position"].shape[0]
         perching = ref["perching"][:, 0] > 0.5
         rot = frames.quat_to_rotmat(obs["quat"])
-        rpy = frames.rotmat_to_euler_zyx(rot)
 
         # translational channels: error dynamics e'' = v + d with the reference's acceleration
         # fed forward (P4 Eq. 4)
         e_pos = obs["position"] - ref["position"]
         v_pos = self.position_law(e_pos, obs["velocity"] - ref["velocity"]) + ref["acceleration"]
-        lim = nom.g * np.tan(TILT_MAX)
-        v_pos = np.clip(v_pos, [-lim, -lim, -0.6 * nom.g], [lim, lim, 0.9 * nom.g])
+        v_pos = np.minimum(np.maximum(v_pos, self._v_pos_min), self._v_pos_max)
         # perching: the wall holds the position (static friction makes it uncontrollable by
         # thrust, and a law would wind up against it), so the translational loops hand over,
         # driven by a contact confidence: the touch switch low-passed (CONTACT_FILTER_S), so
@@ -104,7 +110,7 @@ class QuadrotorCascade:
         fade[:, 0:2] = np.where(perching, 1.0 - self.contact, 1.0)[:, None]
         v_pos = v_pos * fade
         hold = np.repeat((perching & pinned)[:, None], 3, axis=1)
-        tilt = np.maximum(np.cos(rpy[:, 0]) * np.cos(rpy[:, 1]), COS_FLOOR)
+        tilt = np.maximum(rot[:, 2, 2], COS_FLOOR)  # cos(roll) cos(pitch), Z-Y-X
         u1 = nom.mass * (nom.g + v_pos[:, 2]) / tilt
         # perching: against the wall the vehicle pivots about the arm tip, so the thrust is the
         # one whose moment about the tip balances gravity's at the reference pitch,
@@ -123,8 +129,8 @@ class QuadrotorCascade:
         ux = nom.mass * v_pos[:, 0] / u1
         uy = nom.mass * v_pos[:, 1] / u1
         sy, cy = np.sin(yaw_d), np.cos(yaw_d)
-        roll_d = np.arcsin(np.clip(ux * sy - uy * cy, -1.0, 1.0))
-        pitch_free = np.arcsin(np.clip((ux * cy + uy * sy) / np.cos(roll_d), -1.0, 1.0))
+        roll_d = np.arcsin(_unit_clip(ux * sy - uy * cy))
+        pitch_free = np.arcsin(_unit_clip((ux * cy + uy * sy) / np.cos(roll_d)))
         # perching: the reference pitch plus what is left of the (fading) x loop's pitch, which
         # is continuous at the touch (reference 0, fade 1) and presses the arm on after it
         pitch_d = np.where(perching, ref["pitch"][:, 0] + pitch_free, pitch_free)
@@ -167,15 +173,15 @@ class QuadrotorCascade:
         t_rp = (a_inv[None, :, 1:3] * tau[:, None, 0:2]).sum(axis=2)
         lo = -t_rp.min(axis=1)
         hi = t_max - t_rp.max(axis=1)
-        per_rotor = np.clip(u1 * a_inv[0, 0], np.minimum(lo, hi), np.maximum(lo, hi))
+        per_rotor = np.minimum(np.maximum(u1 * a_inv[0, 0], np.minimum(lo, hi)), np.maximum(lo, hi))
         per_rotor = np.where(lo <= hi, per_rotor, 0.5 * (lo + hi))
         base = t_rp + per_rotor[:, None]
         t_yaw = a_inv[None, :, 3] * tau[:, 2:3]
         # largest s in [0, 1] with 0 <= base + s t_yaw <= t_max for every rotor
         room = np.where(t_yaw > 0, (t_max - base) / np.where(t_yaw > 0, t_yaw, 1.0),
                         np.where(t_yaw < 0, -base / np.where(t_yaw < 0, t_yaw, -1.0), np.inf))
-        scale = np.clip(room.min(axis=1), 0.0, 1.0)
-        return np.clip(base + scale[:, None] * t_yaw, 0.0, t_max)
+        scale = np.minimum(np.maximum(room.min(axis=1), 0.0), 1.0)
+        return np.minimum(np.maximum(base + scale[:, None] * t_yaw, 0.0), t_max)
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Internal signals of the last call (n, k): virtual inputs, thrust, torques, desired

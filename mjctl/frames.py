@@ -53,6 +53,31 @@ def euler_zyx_to_rotmat(rpy: np.ndarray) -> np.ndarray:
     return r
 
 
+def euler_zyx_to_quat(rpy: np.ndarray) -> np.ndarray:
+    """Unit quaternions (n, 4), w first, of R = Rz(yaw) Ry(pitch) Rx(roll), from (n, 3) rad."""
+    cr, sr = np.cos(0.5 * rpy[:, 0]), np.sin(0.5 * rpy[:, 0])
+    cp, sp = np.cos(0.5 * rpy[:, 1]), np.sin(0.5 * rpy[:, 1])
+    cy, sy = np.cos(0.5 * rpy[:, 2]), np.sin(0.5 * rpy[:, 2])
+    q = np.empty((rpy.shape[0], 4))
+    q[:, 0] = cr * cp * cy + sr * sp * sy
+    q[:, 1] = sr * cp * cy - cr * sp * sy
+    q[:, 2] = cr * sp * cy + sr * cp * sy
+    q[:, 3] = cr * cp * sy - sr * sp * cy
+    return q
+
+
+def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product a b (n, 4), w first: the rotation b followed by a (R_a R_b)."""
+    aw, ax, ay, az = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+    bw, bx, by, bz = b[:, 0], b[:, 1], b[:, 2], b[:, 3]
+    q = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    q[:, 0] = aw * bw - ax * bx - ay * by - az * bz
+    q[:, 1] = aw * bx + ax * bw + ay * bz - az * by
+    q[:, 2] = aw * by - ax * bz + ay * bw + az * bx
+    q[:, 3] = aw * bz + ax * by - ay * bx + az * bw
+    return q
+
+
 def rotmat_to_euler_zyx(r: np.ndarray) -> np.ndarray:
     """(n, 3) roll, pitch, yaw in rad from body-to-world matrices (n, 3, 3).
 
@@ -77,17 +102,18 @@ def quat_to_euler_zyx(q: np.ndarray) -> np.ndarray:
 
 def mat_t_mat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a^T b for stacks of 3x3 matrices, element-wise (no BLAS): (n, 3, 3)."""
-    return (a[:, :, :, None] * b[:, :, None, :]).sum(axis=1)
+    # written out over the inner index: numpy reductions over a length-3 axis are slow
+    return a[:, 0, :, None] * b[:, 0, None, :] + a[:, 1, :, None] * b[:, 1, None, :] + a[:, 2, :, None] * b[:, 2, None, :]
 
 
 def rotate(r: np.ndarray, v: np.ndarray) -> np.ndarray:
     """r v for (n, 3, 3) matrices and (n, 3) vectors."""
-    return (r * v[:, None, :]).sum(axis=2)
+    return r[:, :, 0] * v[:, 0:1] + r[:, :, 1] * v[:, 1:2] + r[:, :, 2] * v[:, 2:3]
 
 
 def rotate_t(r: np.ndarray, v: np.ndarray) -> np.ndarray:
     """r^T v for (n, 3, 3) matrices and (n, 3) vectors (world to body for body-to-world r)."""
-    return (r * v[:, :, None]).sum(axis=1)
+    return r[:, 0, :] * v[:, 0:1] + r[:, 1, :] * v[:, 1:2] + r[:, 2, :] * v[:, 2:3]
 
 
 def attitude_error(r: np.ndarray, r_des: np.ndarray) -> np.ndarray:
@@ -123,7 +149,7 @@ def sig(x: np.ndarray, a: float | np.ndarray) -> np.ndarray:
 
 def mat_mat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a b for stacks of 3x3 matrices, element-wise (no BLAS): (n, 3, 3)."""
-    return (a[:, :, :, None] * b[:, None, :, :]).sum(axis=2)
+    return a[:, :, 0, None] * b[:, None, 0, :] + a[:, :, 1, None] * b[:, None, 1, :] + a[:, :, 2, None] * b[:, None, 2, :]
 
 
 def rotmat_to_quat(r: np.ndarray) -> np.ndarray:

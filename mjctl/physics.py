@@ -14,7 +14,8 @@ from dm_control import mujoco as dm_mujoco
 
 
 class FlightPhysics(dm_mujoco.Physics):
-    """Physics whose ``step(n)`` calls ``force_hook(self)`` and then one ``mj_step``, n times.
+    """Physics whose ``step(n)`` runs n calls of ``mj_step``, calling ``force_hook(self)`` before
+    every ``force_every``-th one (1: every physics step; the wrench is held in between).
 
     Stepping is plain ``mj_step`` (never dm_control's legacy step1/step2 split), which is
     what ``mujoco.batch.Batch.step`` does too, so a single episode and a batch trial agree bit
@@ -22,10 +23,11 @@ class FlightPhysics(dm_mujoco.Physics):
     """
 
     force_hook: Callable[[FlightPhysics], None] | None = None
+    force_every: int = 1
 
     def step(self, nstep: int = 1) -> None:
         with self.check_invalid_state():
-            for _ in range(nstep):
-                if self.force_hook is not None:
+            for i in range(nstep):
+                if self.force_hook is not None and i % self.force_every == 0:
                     self.force_hook(self)
                 mujoco.mj_step(self.model.ptr, self.data.ptr)

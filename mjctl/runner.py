@@ -3,7 +3,8 @@
 Both paths call the same scenario methods in the same order each control period k:
 
     obs_k = observe(k, state);  ref_k = reference(t_k);  cmd_k = controller(t_k, obs_k, ref_k)
-    record sample k;  then n_sub times: xfrc_applied = wrench(t, k, state); mj_step
+    record sample k;  then n_sub / force_every times: xfrc_applied = wrench(t, k, state);
+    force_every mj_steps
     status after the period (crashed / diverged / completed / time_limit ends the trial)
 
 so trial k of a batch is bit-identical to a single episode with seed k (a test checks it).
@@ -38,38 +39,59 @@ class TrialResult:
 
 
 class _Recorder:
-    """Collects one (n, ...) dict per control sample; ``trial(i, length)`` slices trial i."""
+    """Control-rate samples of n trials in buffers allocated once: channel -> (K, n, ...).
 
-    def __init__(self):
-        self.samples: list[dict[str, np.ndarray]] = []
-        self._stacked: dict[str, np.ndarray] | None = None
+    ``add`` copies sample k in place (one contiguous row per channel, no per-step allocation);
+    ``trial(i, length)`` hands out views of trial i's first ``length`` samples.
+    """
+
+    def __init__(self, n: int, capacity: int):
+        self.n, self.capacity, self.k = n, capacity, 0
+        self.buffers: dict[str, np.ndarray] = {}
 
     def add(self, sample: dict[str, np.ndarray]) -> None:
-        self.samples.append({k: np.array(v, dtype=float, copy=True) for k, v in sample.items()})
-        self._stacked = None
+        if not self.buffers:
+            for key, v in sample.items():
+                v = np.asarray(v, dtype=float)
+                # np.zeros (calloc), not np.empty: measured here, the pages numpy's empty
+                # madvises as huge pages cost ~8x more to fault in, sample by sample
+                self.buffers[key] = np.zeros((self.capacity, self.n) + v.shape[1:])
+        for key, v in sample.items():
+            self.buffers[key][self.k] = v
+        self.k += 1
 
     def trial(self, i: int, length: int) -> dict[str, np.ndarray]:
-        if self._stacked is None:  # stack each channel once: (K, n, ...)
-            keys = self.samples[0].keys() if self.samples else []
-            self._stacked = {k: np.stack([s[k] for s in self.samples]) for k in keys}
-        return {k: np.ascontiguousarray(v[:length, i]) for k, v in self._stacked.items()}
+        return {k: v[:length, i] for k, v in self.buffers.items()}
 
 
-def _sample(scenario, k, t, time_now, state, sensordata, obs, ref, cmd, diag, draws) -> dict[str, np.ndarray]:
-    """Sample k of every channel group (n, ...) arrays; the trajectory file's channels."""
-    err = scenario.errors(state, ref)
-    contact = scenario.contact(sensordata)
-    out = {"time": time_now, "qpos": state["qpos"], "qvel": state["qvel"], "act": state["act"], "ctrl": cmd}
+def _sample(time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.ndarray]:
+    """Sample k of the recorded channels, (n, ...) arrays.  Channels that are functions of
+    these (errors, geometric and contact truth) are derived once at the end (``_derive``)."""
+    out = {"time": time_now, "qpos": state["qpos"], "qvel": state["qvel"], "act": state["act"], "ctrl": cmd,
+           "sensordata": sensordata}
     out.update({f"obs/{key}": v for key, v in obs.items()})
     out.update({f"ref/{key}": v for key, v in ref.items()})
-    out.update({f"err/{ch}": err[:, i] for i, ch in enumerate(scenario.error_channels)})
     out["cmd/rotor_thrust"] = cmd
     out.update({f"diag/{key}": v for key, v in diag.items()})
-    out["truth/disturbance"] = scenario.disturbance(t, k, draws)
-    out["truth/arm_contact"] = contact["arm_contact"][:, 0]
-    out["truth/contact_force"] = contact["contact_force"]
-    out["truth/tip_gap"] = scenario.tip_gap(state)
     return out
+
+
+def _derive(scenario, recorder: _Recorder, draws: dict[str, np.ndarray]) -> None:
+    """Add the scenario's derived channels (``err/...``, ``truth/...``) to the recorded ones,
+    computed over all K x n samples in one vectorised call (element-wise, so each value is
+    bit-identical to computing it at its own step), and drop the raw sensordata."""
+    k, n = recorder.k, recorder.n
+    if k == 0:
+        return
+    flat = {key: v[:k].reshape((k * n,) + v.shape[2:]) for key, v in recorder.buffers.items()}
+    sample_index = np.repeat(np.arange(k), n)
+    trial_index = np.tile(np.arange(n), k)
+    derived = scenario.derived_channels(flat, sample_index, trial_index, draws)
+    for key, v in derived.items():
+        full = np.zeros((recorder.capacity, n) + v.shape[1:])
+        full[:k] = v.reshape((k, n) + v.shape[1:])
+        recorder.buffers[key] = full
+    del recorder.buffers["sensordata"]
 
 
 def episode_meta(task_name: str, scenario, controller, seed: int, status: str) -> dict:
@@ -89,7 +111,7 @@ def run_episode(env, controller, task_name: str = "") -> TrialResult:
     sc = task.scenario
     controller.reset(1)
     timestep = env.reset()
-    recorder = _Recorder()
+    recorder = _Recorder(1, sc.n_control)
     status = "running"
     seed = int(task.draws["seed"][0])
     for k in range(sc.n_control):
@@ -99,8 +121,8 @@ def run_episode(env, controller, task_name: str = "") -> TrialResult:
         ref = {key[4:]: v for key, v in batched.items() if key.startswith("ref_")}
         cmd = controller(t, obs, ref)
         d = physics.data
-        recorder.add(_sample(sc, k, np.array([t]), np.array([d.time]), task.state(physics), d.sensordata[None],
-                             obs, ref, cmd, controller.diagnostics(), task.draws))
+        recorder.add(_sample(np.array([d.time]), task.state(physics), d.sensordata[None], obs, ref, cmd,
+                             controller.diagnostics()))
         try:
             timestep = env.step(cmd[0])
         except PhysicsError:
@@ -109,7 +131,8 @@ def run_episode(env, controller, task_name: str = "") -> TrialResult:
         if timestep.last():
             status = task.status
             break
-    return TrialResult(seed, status, recorder.trial(0, len(recorder.samples)),
+    _derive(sc, recorder, task.draws)
+    return TrialResult(seed, status, recorder.trial(0, recorder.k),
                        episode_meta(task_name, sc, controller, seed, status))
 
 
@@ -131,7 +154,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
     batch.forward()
     state = scenario.state_views(qpos, qvel, act)
     controller.reset(n)
-    recorder = _Recorder()
+    recorder = _Recorder(n, scenario.n_control)
     status = np.full(n, "running", dtype=object)
     length = np.full(n, scenario.n_control)
     active = np.ones(n, bool)
@@ -141,14 +164,15 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
         obs = scenario.observe(k, state, draws, sensordata)
         ref = scenario.reference(t, draws)
         cmd = controller(t, obs, ref)
-        recorder.add(_sample(scenario, k, np.full(n, t), time_now, state, sensordata, obs, ref, cmd,
-                             controller.diagnostics(), draws))
+        recorder.add(_sample(time_now, state, sensordata, obs, ref, cmd, controller.diagnostics()))
         ctrl[active] = cmd[active]
         ids = None if active.all() else np.flatnonzero(active)
-        for _ in range(scenario.n_sub):
+        every = scenario.force_every
+        for _ in range(scenario.n_sub // every):
             wrench = scenario.wrench(time_now.copy(), k, state, draws)
             xfrc[active, bid] = wrench[active]
-            batch.step(ids=ids)
+            batch.step(ids=ids, nstep=every)
+            scenario.refresh_state(state)
         contact = scenario.contact(sensordata)
         scenario.update_mission((k + 1) * dt, state, contact, draws)
         now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= scenario.n_control)
@@ -160,6 +184,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
             on_step(k)
         if not active.any():
             break
+    _derive(scenario, recorder, draws)
     return [TrialResult(int(seeds[i]), str(status[i]), recorder.trial(i, int(length[i])),
                         episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])))
             for i in range(n)]

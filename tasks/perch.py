@@ -120,6 +120,12 @@ class SimConfig:
     # vehicle's motor lag reaches tenths of a radian (README, "Control rate").
     control_dt_s: float = 0.002
     physics_dt_s: float = 0.001
+    # Force models (rotor drag, ground/wall effect, disturbances) are evaluated at this rate and
+    # held over the physics steps in between.  Default: the control period, 500 Hz (RotorPy runs
+    # its aerodynamics at the controller rate too).  Every signal they depend on moves on time
+    # scales of >= 10 ms here (motor lag 12.5 ms, disturbance periods >= 5 s); `--set
+    # sim.force_dt_s=0.001` evaluates them every physics step (README, "Speed" measures both).
+    force_dt_s: float = 0.002
 
 
 @dataclass(frozen=True)
@@ -146,6 +152,10 @@ class PerchTaskConfig:
         ratio = self.sim.control_dt_s / self.sim.physics_dt_s
         if self.sim.physics_dt_s <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ConfigError("sim.control_dt_s must be a positive whole multiple of sim.physics_dt_s")
+        every = self.sim.force_dt_s / self.sim.physics_dt_s
+        if abs(every - round(every)) > 1e-9 or round(every) < 1 or round(ratio) % round(every):
+            raise ConfigError(f"sim.force_dt_s={self.sim.force_dt_s}: expected a whole multiple of sim.physics_dt_s "
+                              f"that divides sim.control_dt_s={self.sim.control_dt_s}")
 
 
 def default_case1() -> PerchTaskConfig:
@@ -198,13 +208,17 @@ class PerchScenario:
         )
         self.tip_body = np.asarray(self.params["arm"]["tip_body_m"], float)
         self.tip_half_size = np.asarray(self.params["arm"]["tip_half_size_m"], float)
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
-        self._tip_corners = self.tip_body + signs * self.tip_half_size  # (8, 3) body frame
         self.n_sub = int(round(cfg.sim.control_dt_s / cfg.sim.physics_dt_s))
+        self.force_every = int(round(cfg.sim.force_dt_s / cfg.sim.physics_dt_s))  # physics steps per force update
+        self._plane_points = np.stack([np.zeros(3), np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])])  # floor, wall
         self.n_control = int(round(cfg.perch.duration_s / cfg.sim.control_dt_s))
+        dist = cfg.disturbance
+        self._dist_amp = np.repeat([dist.translational_amp, dist.rotational_amp], 3)
+        self._dist_w = np.asarray(dist.frequencies, float)
         inc = np.deg2rad(cfg.wall.inclination_deg)
         self.wall_normal = np.array([-np.sin(inc), 0.0, np.cos(inc)])  # toward the vehicle
         self.wall_point = np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])
+        self._plane_normals = np.stack([np.array([0.0, 0.0, 1.0]), self.wall_normal])  # floor, wall
         self.x_approach = float(self.perch_x(0.0, clearance=cfg.perch.gap_m))
         self.x_touch = float(self.perch_x(0.0, clearance=-PRESS_DEPTH_M))
         self.x_perch = float(self.perch_x(np.deg2rad(cfg.perch.angle_deg)))
@@ -367,31 +381,48 @@ class PerchScenario:
             new = ~np.isfinite(draws["touch_time"]) & contact["arm_contact"][:, 0]
             if np.any(new):
                 draws["touch_time"][new] = t
-                rot = frames.quat_to_rotmat(state["quat"][new])
+                rot = state["rotmat"][new]
                 tip = state["pos"][new] + frames.rotate(rot, np.broadcast_to(self.tip_body, rot.shape[:2]))
                 draws["touch_tip_z"][new] = tip[:, 2]
 
-    def disturbance(self, t: np.ndarray, k: int, draws: dict[str, np.ndarray]) -> np.ndarray:
-        """P4 disturbance accelerations (n, 6): m/s^2 (x, y, z world), rad/s^2 (body axes)."""
+    def disturbance(self, t: np.ndarray, k: int | np.ndarray, draws: dict[str, np.ndarray],
+                    trials: slice | np.ndarray = slice(None)) -> np.ndarray:
+        """P4 disturbance accelerations (n, 6): m/s^2 (x, y, z world), rad/s^2 (body axes), at
+        times ``t`` (n,) s in control period ``k``, for ``trials`` (default: all, in order; or
+        an index per row, with ``k`` an index per row too)."""
         dist = self.cfg.disturbance
         if not dist.enabled:
-            return np.zeros_like(draws["phase"])
-        amp = np.repeat([dist.translational_amp, dist.rotational_amp], 3)
-        w = np.asarray(dist.frequencies, float)
+            return np.zeros((np.asarray(t).reshape(-1).shape[0], 6))
         t = np.asarray(t, float).reshape(-1, 1)
-        return amp * np.sin(w * t + draws["phase"]) + draws["offset"] + draws["noise"][:, k]
+        return self._dist_amp * np.sin(self._dist_w * t + draws["phase"][trials]) + draws["offset"][trials] \
+            + draws["noise"][trials, k]
+
+    def derived_channels(self, samples: dict[str, np.ndarray], k: np.ndarray, trial: np.ndarray,
+                         draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Channels that are functions of the recorded ones, for m samples at once: ``samples``
+        holds (m, ...) rows (qpos, qvel, act, sensordata, ref/...), ``k`` and ``trial`` each
+        row's control period and trial index.  Errors ``err/<channel>``, and the truth: the
+        injected disturbance, the arm's contact flag and force, the tip gap."""
+        state = self.state_views(samples["qpos"], samples["qvel"], samples["act"])
+        ref = {key[4:]: v for key, v in samples.items() if key.startswith("ref/")}
+        err = self.errors(state, ref)
+        contact = self.contact(samples["sensordata"])
+        out = {f"err/{ch}": err[:, i] for i, ch in enumerate(self.error_channels)}
+        out["truth/disturbance"] = self.disturbance(k * self.cfg.sim.control_dt_s, k, draws, trial)
+        out["truth/arm_contact"] = contact["arm_contact"][:, 0].astype(float)
+        out["truth/contact_force"] = contact["contact_force"]
+        out["truth/tip_gap"] = self.tip_gap(state)
+        return out
 
     def wrench(self, t: np.ndarray, k: int, state: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> np.ndarray:
         """World wrench (n, 6) on the airframe's CoM this physics step: aero + disturbances."""
-        rot = frames.quat_to_rotmat(state["quat"])
+        rot = state["rotmat"]
         thrust = state["act"]
         total = np.zeros((rot.shape[0], 6))
         if self.cfg.aero.drag:
             total += rotor_induced_drag(self.rotors, rot, state["vel"], thrust)
         if self.cfg.aero.surface_effect:
-            points = np.stack([np.zeros(3), self.wall_point])
-            normals = np.stack([np.array([0.0, 0.0, 1.0]), self.wall_normal])
-            total += surface_effect(self.rotors, state["pos"], rot, thrust, points, normals)
+            total += surface_effect(self.rotors, state["pos"], rot, thrust, self._plane_points, self._plane_normals)
         d = self.disturbance(t, k, draws)
         total[:, :3] += self.mass_true * d[:, :3]
         total[:, 3:] += frames.rotate(rot, draws["inertia_true"] * d[:, 3:])
@@ -402,12 +433,11 @@ class PerchScenario:
         """What the autopilot sees at control sample k: the true state plus sensor noise, and
         the arm tip's touch switch (the contact sensor's found flag)."""
         noise = draws["sensor"][:, k]
-        rot = frames.quat_to_rotmat(state["quat"])
-        rot_obs = frames.mat_mat(rot, frames.euler_zyx_to_rotmat(noise[:, 6:9]))
+        # attitude noise as a body-frame rotation Rz Ry Rx(noise): R_obs = R R_noise
         return {
             "position": state["pos"] + noise[:, 0:3],
             "velocity": state["vel"] + noise[:, 3:6],
-            "quat": frames.rotmat_to_quat(rot_obs),
+            "quat": frames.quat_mul(state["quat"], frames.euler_zyx_to_quat(noise[:, 6:9])),
             "angular_velocity": state["omega"] + noise[:, 9:12],
             "arm_contact": self.contact(sensordata)["arm_contact"].astype(float),
         }
@@ -422,7 +452,7 @@ class PerchScenario:
         """
         n = state["pos"].shape[0]
         rpy_ref = np.concatenate([np.zeros((n, 1)), ref["pitch"], ref["yaw"]], axis=1)
-        att = frames.attitude_error(frames.quat_to_rotmat(state["quat"]), frames.euler_zyx_to_rotmat(rpy_ref))
+        att = frames.attitude_error(state["rotmat"], frames.euler_zyx_to_rotmat(rpy_ref))
         target = ref["position"].copy()
         pitch = ref["pitch"][:, 0]
         tip_z = ref["position"][:, 2] + self.tip_body[2] * np.cos(pitch) - self.tip_body[0] * np.sin(pitch)
@@ -432,12 +462,14 @@ class PerchScenario:
     def tip_gap(self, state: dict[str, np.ndarray]) -> np.ndarray:
         """Distance (n,) m from the arm tip box to the wall plane (< 0: penetrating).
 
-        Geometric truth over the box's eight corners, independent of MuJoCo's contact list
-        (which flickers at the 0.1 mm scale of soft-contact penetration).
+        Geometric truth, independent of MuJoCo's contact list (which flickers at the 0.1 mm
+        scale of soft-contact penetration): the box's support function along the wall normal,
+        n.(p + R c - w) - sum_j |(R^T n)_j| h_j, which is the minimum over its eight corners.
         """
-        rot = frames.quat_to_rotmat(state["quat"])
-        world = state["pos"][:, None, :] + (rot[:, None, :, :] * self._tip_corners[None, :, None, :]).sum(axis=3)
-        return ((world - self.wall_point) * self.wall_normal).sum(axis=2).min(axis=1)
+        rot = state["rotmat"]
+        normal_body = frames.rotate_t(rot, np.broadcast_to(self.wall_normal, state["pos"].shape))
+        centre = ((state["pos"] - self.wall_point) * self.wall_normal + normal_body * self.tip_body).sum(axis=1)
+        return centre - (np.abs(normal_body) * self.tip_half_size).sum(axis=1)
 
     def contact(self, sensordata: np.ndarray) -> dict[str, np.ndarray]:
         """True contact channels from the scene's contact sensors."""
@@ -468,9 +500,18 @@ class PerchScenario:
 
     @staticmethod
     def state_views(qpos: np.ndarray, qvel: np.ndarray, act: np.ndarray) -> dict[str, np.ndarray]:
-        """Named views of the free-joint state (n, ...): world pos/vel, quat, body rates."""
-        return {"qpos": qpos, "qvel": qvel, "pos": qpos[:, 0:3], "quat": qpos[:, 3:7],
-                "vel": qvel[:, 0:3], "omega": qvel[:, 3:6], "act": act[:, 0:4]}
+        """Named views of the free-joint state (n, ...): world pos/vel, quat, body rates, and
+        the body-to-world ``rotmat`` (n, 3, 3) derived from quat; after the state moves,
+        :meth:`refresh_state` brings ``rotmat`` up to date (computed once, used by all)."""
+        state = {"qpos": qpos, "qvel": qvel, "pos": qpos[:, 0:3], "quat": qpos[:, 3:7],
+                 "vel": qvel[:, 0:3], "omega": qvel[:, 3:6], "act": act[:, 0:4]}
+        PerchScenario.refresh_state(state)
+        return state
+
+    @staticmethod
+    def refresh_state(state: dict[str, np.ndarray]) -> None:
+        """Recompute the derived entries of ``state`` (``rotmat``) after its views moved."""
+        state["rotmat"] = frames.quat_to_rotmat(state["quat"])
 
 
 
@@ -490,6 +531,10 @@ class PerchTask(control.Task):
         # draws exist before the first episode, so that dm_control can build the observation
         # spec from a physics that has not been reset yet
         self.draws: dict[str, np.ndarray] = scenario.sample(np.array([self.seed]))
+        self._state: dict[str, np.ndarray] | None = None  # views of the physics' state
+        self._state_time = np.nan  # physics time at which _state's rotmat was computed
+        self._state_data = None  # the MjData the views are on
+        self._ref: tuple[int, dict[str, np.ndarray]] | None = None  # (k, reference at k)
 
     # dm_control.rl.control.Task API -------------------------------------------------
     def initialize_episode(self, physics: FlightPhysics) -> None:
@@ -501,13 +546,30 @@ class PerchTask(control.Task):
         mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
         physics.data.qpos[:] = sc.initial_qpos(1)[0]
         physics.force_hook = self._apply_forces
+        physics.force_every = sc.force_every
         self.k = 0
         self.status = STATUS_RUNNING
+        self._state, self._ref = None, None
 
     def state(self, physics) -> dict[str, np.ndarray]:
-        """The physics' state as the scenario's (1, ...) views (see ``state_views``)."""
+        """The physics' state as the scenario's (1, ...) views (see ``state_views``); the
+        views are made once per episode and their derived entries refreshed when the physics'
+        clock has moved (every step, or MuJoCo's reset of an unstable simulation, moves it)."""
         d = physics.data
-        return self.scenario.state_views(d.qpos[None], d.qvel[None], d.act[None])
+        if self._state is None or self._state_data is not d.ptr:
+            self._state = self.scenario.state_views(d.qpos[None], d.qvel[None], d.act[None])
+            self._state_data, self._state_time = d.ptr, d.time
+        elif d.time != self._state_time:
+            self.scenario.refresh_state(self._state)
+            self._state_time = d.time
+        return self._state
+
+    def reference(self) -> dict[str, np.ndarray]:
+        """The scenario's reference at this control period (computed once per period)."""
+        if self._ref is None or self._ref[0] != self.k:
+            sc = self.scenario
+            self._ref = (self.k, sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))
+        return self._ref[1]
 
     def _apply_forces(self, physics) -> None:
         d = physics.data
@@ -530,7 +592,7 @@ class PerchTask(control.Task):
         """The observation with its batch axis (1, k), as the controllers take it."""
         sc = self.scenario
         obs = sc.observe(self.k, self.state(physics), self.draws, physics.data.sensordata[None])
-        ref = sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws)
+        ref = self.reference()
         return {**obs, **{"ref_" + key: v for key, v in ref.items()}, "time": np.array([[physics.data.time]])}
 
     def get_observation(self, physics):
@@ -538,7 +600,7 @@ class PerchTask(control.Task):
 
     def get_reward(self, physics) -> float:
         sc = self.scenario
-        err = sc.errors(self.state(physics), sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))[0]
+        err = sc.errors(self.state(physics), self.reference())[0]
         pos = rewards.tolerance(float(np.linalg.norm(err[:3])), bounds=(0.0, 0.02), margin=0.5)
         att = rewards.tolerance(float(np.linalg.norm(err[3:])), bounds=(0.0, 0.02), margin=0.5)
         return float(pos * att)

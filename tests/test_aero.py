@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from mjctl import frames
 from mjctl.aero.rotor import RotorGeometry, rotor_induced_drag, surface_effect
 
 GEOM = RotorGeometry(positions_body=np.array([[0.03, -0.03, 0], [-0.03, -0.03, 0], [-0.03, 0.03, 0], [0.03, 0.03, 0]]),
@@ -42,3 +43,33 @@ def test_drag_opposes_airspeed_and_scales_with_rotor_speed():
     np.testing.assert_allclose(w4[0, :3], 2.0 * w1[0, :3])  # sum of speeds ~ sqrt(thrust)
     omega = 4 * np.sqrt(0.07 / GEOM.kf)
     assert w1[0, 0] == pytest.approx(-GEOM.drag_xy * omega * 1.0)
+
+
+def test_surface_effect_wrench_is_the_sum_of_per_rotor_forces_at_the_hubs():
+    """Brute force: each rotor's thrust gain from each plane, applied at its hub."""
+    rng = np.random.default_rng(3)
+    n = 50
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    rot = frames.quat_to_rotmat(q)
+    pos = rng.uniform(0.0, 0.15, (n, 3))
+    thrust = rng.uniform(0.0, 0.15, (n, 4))
+    points = np.array([[0.0, 0.0, 0.0], [0.2, 0.0, 0.1]])
+    normals = np.array([[0.0, 0.0, 1.0], [-np.cos(0.2), 0.0, np.sin(0.2)]])
+    w = surface_effect(GEOM, pos, rot, thrust, points, normals)
+    for i in range(n):
+        axis = rot[i][:, 2]
+        force, torque = np.zeros(3), np.zeros(3)
+        for j in range(4):
+            arm = rot[i] @ GEOM.positions_body[j]
+            gain = 0.0
+            for p, nrm in zip(points, normals, strict=True):
+                toward, height = axis @ nrm, (pos[i] + arm - p) @ nrm
+                if toward > 1e-6 and height > 0:
+                    s = max(height / toward, GEOM.radius / 2)
+                    gain += 1 / (1 - (GEOM.radius / (4 * s)) ** 2) - 1
+            f = gain * thrust[i, j] * axis
+            force += f
+            torque += np.cross(arm, f)
+        np.testing.assert_allclose(w[i, :3], force, atol=1e-14)
+        np.testing.assert_allclose(w[i, 3:], torque, atol=1e-15)

@@ -59,3 +59,13 @@ def test_batch_rows_equal_single_rows(rng):
 def test_cross_matches_numpy(rng):
     a, b = rng.normal(size=(50, 4, 3)), rng.normal(size=(50, 4, 3))
     np.testing.assert_allclose(frames.cross(a, b), np.cross(a, b), atol=1e-15)
+
+
+def test_quaternion_product_and_euler_quat_agree_with_matrices(rng):
+    a, b = _random_quats(rng, 100), _random_quats(rng, 100)
+    np.testing.assert_allclose(frames.quat_to_rotmat(frames.quat_mul(a, b)),
+                               frames.mat_mat(frames.quat_to_rotmat(a), frames.quat_to_rotmat(b)), atol=1e-12)
+    rpy = rng.uniform(-3.0, 3.0, (100, 3)) * np.array([1.0, 0.5, 1.0])
+    q = frames.euler_zyx_to_quat(rpy)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(frames.quat_to_rotmat(q), frames.euler_zyx_to_rotmat(rpy), atol=1e-12)

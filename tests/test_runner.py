@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from mjctl import runner
+from mjctl.config import ConfigError
 from mjctl.controllers import make
 from mjctl.tasks import registry
 
@@ -39,15 +40,24 @@ def test_same_seed_same_trajectory_and_seeds_differ(short_overrides):
     assert not np.array_equal(a["qpos"], c["qpos"])
 
 
-def test_force_hook_runs_every_physics_step(short_overrides):
-    env = registry.load("perch.case1", seed=0, overrides=short_overrides)
+@pytest.mark.parametrize("force_dt, expected_calls", [(0.001, 4), (0.002, 2), (0.004, 1)])
+def test_force_hook_runs_at_the_force_rate_inside_a_control_period(short_overrides, force_dt, expected_calls):
+    """The hook runs inside physics.step (not once per env.step), every force_dt."""
+    over = short_overrides + ["sim.control_dt_s=0.004", f"sim.force_dt_s={force_dt}"]
+    env = registry.load("perch.case1", seed=0, overrides=over)
     calls = []
     env.reset()
     hook = env.physics.force_hook
-    env.physics.force_hook = lambda p: (calls.append(p.data.time), hook(p))
+    env.physics.force_hook = lambda p: (calls.append(round(p.data.time, 6)), hook(p))
     env.step(np.full(4, 0.07))
-    assert len(calls) == env.task.scenario.n_sub  # once before every mj_step, not once per control step
+    assert len(calls) == expected_calls
+    assert calls == [round(i * force_dt, 6) for i in range(expected_calls)]
     assert np.any(env.physics.data.xfrc_applied != 0)
+
+
+def test_force_rate_must_divide_the_control_period():
+    with pytest.raises(ConfigError, match="force_dt_s"):
+        registry.config("perch.case1", ["sim.force_dt_s=0.003"])
 
 
 def test_fluid_model_is_off():

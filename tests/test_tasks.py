@@ -95,3 +95,19 @@ def test_wall_placement_follows_config(inclination):
 def _quat_pitch(deg):
     h = np.deg2rad(deg) / 2
     return [np.cos(h), 0.0, np.sin(h), 0.0]
+
+
+def test_tip_gap_is_the_nearest_corner_of_the_tip_box(rng):
+    """The support-function gap equals the brute-force minimum over the box's eight corners."""
+    cfg = registry.config("perch.case1", ["wall.inclination_deg=80"])
+    sc = registry.entry("perch.case1").scenario(cfg)
+    n = 200
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    qpos = np.concatenate([rng.uniform(-2.0, 2.0, (n, 3)), q], axis=1)
+    state = sc.state_views(qpos, np.zeros((n, 6)), np.zeros((n, 4)))
+    signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+    corners = sc.tip_body + signs * sc.tip_half_size  # (8, 3) body
+    world = qpos[:, None, :3] + np.einsum("nij,cj->nci", state["rotmat"], corners)
+    brute = ((world - sc.wall_point) @ sc.wall_normal).min(axis=1)
+    np.testing.assert_allclose(sc.tip_gap(state), brute, atol=1e-12)

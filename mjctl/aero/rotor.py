@@ -61,19 +61,23 @@ def surface_effect(geom: RotorGeometry, pos: np.ndarray, rotmat: np.ndarray, rot
     """
     axis = rotmat[:, :, 2]  # thrust direction, world (n, 3)
     # rotor hubs relative to the CoM, world (n, 4, 3), element-wise (no BLAS)
-    arm_world = (rotmat[:, None, :, :] * geom.positions_body[None, :, None, :]).sum(axis=3)
+    p = geom.positions_body
+    arm_world = (rotmat[:, None, :, 0] * p[None, :, 0:1] + rotmat[:, None, :, 1] * p[None, :, 1:2]
+                 + rotmat[:, None, :, 2] * p[None, :, 2:3])
     hub = pos[:, None, :] + arm_world
-    gain = np.zeros(rotor_thrust.shape)
-    for point, normal in zip(plane_points, plane_normals, strict=True):
-        toward = (axis * normal).sum(axis=1)[:, None]  # > 0: the downwash (-axis) heads into the plane
-        height = ((hub - point) * normal).sum(axis=2)
-        hits = (toward > 1e-6) & (height > 0.0)
-        s = np.where(hits, height / np.where(hits, toward, 1.0), np.inf)
-        s = np.maximum(s, 0.5 * geom.radius)
-        gain += 1.0 / (1.0 - (geom.radius / (4.0 * s)) ** 2) - 1.0
+    # all planes at once: toward (n, m, 1) > 0 where the downwash (-axis) heads into plane m;
+    # height (n, m, 4) of each hub above it
+    nx, ny, nz = (plane_normals[None, :, j, None] for j in range(3))  # (1, m, 1)
+    toward = axis[:, None, 0:1] * nx + axis[:, None, 1:2] * ny + axis[:, None, 2:3] * nz
+    offset = (plane_points * plane_normals).sum(axis=1)[None, :, None]  # n.p
+    height = hub[:, None, :, 0] * nx + hub[:, None, :, 1] * ny + hub[:, None, :, 2] * nz - offset
+    hits = (toward > 1e-6) & (height > 0.0)
+    s = np.maximum(np.where(hits, height / np.maximum(toward, 1e-6), np.inf), 0.5 * geom.radius)
+    gain = (1.0 / (1.0 - (geom.radius / (4.0 * s)) ** 2) - 1.0).sum(axis=1)  # (n, 4)
     extra = gain * np.maximum(rotor_thrust, 0.0)  # (n, 4) N
-    force = axis[:, None, :] * extra[:, :, None]  # (n, 4, 3)
     wrench = np.empty((pos.shape[0], 6))
-    wrench[:, :3] = force.sum(axis=1)
-    wrench[:, 3:] = frames.cross(arm_world, force).sum(axis=1)
+    wrench[:, :3] = axis * extra.sum(axis=1)[:, None]
+    # every extra force is along the thrust axis: sum_i r_i x (e_i a) = (sum_i e_i r_i) x a
+    lever = (arm_world * extra[:, :, None]).sum(axis=1)
+    wrench[:, 3:] = frames.cross(lever, axis)
     return wrench
