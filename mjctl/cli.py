@@ -64,7 +64,7 @@ def _cmd_compare(args) -> int:
     t0 = time.perf_counter()
     summary = study.compare(args.task, controllers, args.trials, seed=args.seed, workers=args.workers,
                             out_dir=out, overrides=args.set, gains=_gains(args.gain), progress=not args.quiet,
-                            log_hz=args.log_hz)
+                            log_hz=args.log_hz, scheduler=args.scheduler)
     wall = time.perf_counter() - t0
     print((out / "table.md").read_text())
     if args.json:
@@ -126,6 +126,8 @@ def build_parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--trials", type=int, default=10)
     cmp_.add_argument("--seed", type=int, default=0)
     cmp_.add_argument("--workers", type=int, default=1)
+    cmp_.add_argument("--scheduler", default=None, metavar="ADDRESS|local",
+                      help="run batches on a Dask cluster (tcp://host:port), or 'local' for a loopback LocalCluster")
     cmp_.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     cmp_.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE")
     cmp_.add_argument("-o", "--output", default="out/study")

@@ -36,14 +36,17 @@ class TrialRecord:
     metrics: dict[str, dict[str, float]] = field(default_factory=dict)
     path: str = ""
     error: str = ""
+    file_bytes: bytes = field(default=b"", repr=False)  # the trajectory file, in transit from a worker
 
 
 def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: list[int], out_dir: str,
-         nthread: int, log_every: int = 1) -> list[TrialRecord]:
+         nthread: int, log_every: int = 1, return_files: bool = False) -> list[TrialRecord]:
     """Run ``seeds`` of one controller as one batch (top level: picklable for workers).
 
     Metrics use every control sample; the trajectory files keep every ``log_every``-th one
-    (and the last), so that a 500-trial study stays a few hundred MB.
+    (and the last), so that a 500-trial study stays a few hundred MB.  Files are written under
+    ``out_dir``, or with ``return_files`` handed back in ``TrialRecord.file_bytes`` (a worker
+    on another machine need not see the client's disk).
     """
     from mjctl.controllers import make
     from mjctl.tasks import registry
@@ -62,8 +65,11 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
             path = Path(out_dir) / controller / f"trial_{res.seed:05d}.npz"
             keep = np.unique(np.r_[np.arange(0, res.length, log_every), res.length - 1]) if res.length else []
             meta = {**res.meta, "log_every": log_every}
-            trajectory.save(path, {k: v[keep] for k, v in a.items()}, meta)
-            records.append(TrialRecord(controller, res.seed, res.status, res.length, m, str(path)))
+            data = trajectory.encode({k: v[keep] for k, v in a.items()}, meta)
+            if not return_files:
+                trajectory.write_bytes(path, data)
+            records.append(TrialRecord(controller, res.seed, res.status, res.length, m, str(path),
+                                       file_bytes=data if return_files else b""))
         return records
 
     try:
@@ -81,8 +87,14 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
 
 def compare(task: str, controllers: list[str], trials: int, seed: int = 0, workers: int = 1,
             out_dir: str | Path = "out/study", overrides: list[str] | None = None,
-            gains: dict | None = None, batch_size: int = 50, progress: bool = True, log_hz: float | None = 100.0) -> dict:
+            gains: dict | None = None, batch_size: int = 50, progress: bool = True, log_hz: float | None = 100.0,
+            scheduler: str | None = None) -> dict:
     """Run the study; write metrics.csv, summary.json, table.md and figures; return the summary.
+
+    Batches of ``batch_size`` trials run in ``workers`` local processes, or, with
+    ``scheduler``, on a Dask distributed cluster: its address (``tcp://host:8786``) or
+    ``"local"`` for a loopback LocalCluster of ``workers`` processes.  Trials are seeded one by
+    one, so the result does not depend on how the study was split.
 
     The summary follows the ``--json`` contract: {"task", "trials", "seed", "results":
     {controller: {"failed": int, "metrics": {channel: {metric: {"mean", "std"}}}}}}; metrics
@@ -107,11 +119,19 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     log_every = 1 if not log_hz else max(1, int(round(1.0 / (log_hz * control_dt))))
     seeds = [seed + i for i in range(trials)]
     chunks = [seeds[i:i + batch_size] for i in range(0, trials, batch_size)]
-    jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 else 0, log_every)
-            for c in controllers for ch in chunks]
+    jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 or scheduler else 0, log_every,
+             bool(scheduler)) for c in controllers for ch in chunks]
     records: list[TrialRecord] = []
     bar = _progress(len(jobs), progress)
-    if workers == 1:
+    if scheduler:
+        for recs in _run_on_dask(jobs, scheduler, workers):
+            for r in recs:  # the client writes what the workers computed, as each batch lands
+                if r.file_bytes:
+                    trajectory.write_bytes(r.path, r.file_bytes)
+                    r.file_bytes = b""
+            records += recs
+            bar.update(1)
+    elif workers == 1:
         for job in jobs:
             records += _job(*job)
             bar.update(1)
@@ -124,6 +144,33 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     summary = summarize(task, trials, seed, controllers, records)
     write_outputs(out, task, summary, records)
     return summary
+
+
+def _run_on_dask(jobs: list[tuple], scheduler: str, workers: int):
+    """Yield each job's records as it finishes on a Dask cluster (see ``compare``)."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise ValueError("--scheduler needs Dask distributed: pip install 'mjctl[dask]'") from None
+    cluster = None
+    try:
+        if scheduler == "local":
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address=None)
+            client = Client(cluster)
+        else:
+            try:
+                client = Client(scheduler, timeout="5s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise ValueError(f"--scheduler {scheduler}: cannot reach a Dask scheduler there "
+                                 f"({type(exc).__name__}); expected tcp://HOST:PORT or 'local'") from None
+        with client:
+            futures = [client.submit(_job, *job, pure=False) for job in jobs]
+            for future in as_completed(futures):
+                yield future.result()
+    finally:
+        if cluster is not None:
+            cluster.close()
 
 
 def _progress(total: int, enabled: bool):
@@ -195,7 +242,8 @@ def write_outputs(out: Path, task: str, summary: dict, records: list[TrialRecord
             vals = [r.metrics.get(ch, {}).get(m, math.nan) for ch in channels for m in metrics.METRICS]
             w.writerow([r.controller, r.seed, r.status, r.length] + [f"{v:.6g}" for v in vals] + [r.error])
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
-    (out / "trials.json").write_text(json.dumps([asdict(r) for r in records], indent=1))
+    (out / "trials.json").write_text(json.dumps([{k: v for k, v in asdict(r).items() if k != "file_bytes"}
+                                                 for r in records], indent=1))
     (out / "table.md").write_text(tables_markdown(summary, paper_table(task)))
     try:
         from mjctl import figures

@@ -9,6 +9,7 @@ file replays without the source tree.
 
 from __future__ import annotations
 
+import io
 import json
 import zipfile
 from pathlib import Path
@@ -24,21 +25,32 @@ class TrajectoryError(ValueError):
     """A file that is not a readable mjctl trajectory; the message says why in one line."""
 
 
-def save(path: str | Path, arrays: dict[str, np.ndarray], meta: dict) -> Path:
-    """Write ``arrays`` and ``meta`` to ``path`` (``.npz`` appended if missing)."""
-    path = Path(path)
-    if path.suffix != ".npz":
-        path = path.with_name(path.name + ".npz")
+def encode(arrays: dict[str, np.ndarray], meta: dict) -> bytes:
+    """The bytes of a trajectory file holding ``arrays`` and ``meta`` (what ``save`` writes)."""
     missing = [k for k in REQUIRED if k not in arrays]
     if missing:
         raise TrajectoryError(f"cannot save a trajectory without {', '.join(missing)}")
     meta = {**meta, "schema": SCHEMA, "schema_version": SCHEMA_VERSION}
     payload = {k: np.asarray(v) for k, v in arrays.items()}
     payload["meta"] = np.frombuffer(json.dumps(meta, default=_json_default).encode(), dtype=np.uint8)
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **payload)
+    return buf.getvalue()
+
+
+def save(path: str | Path, arrays: dict[str, np.ndarray], meta: dict) -> Path:
+    """Write ``arrays`` and ``meta`` to ``path`` (``.npz`` appended if missing)."""
+    return write_bytes(path, encode(arrays, meta))
+
+
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write encoded trajectory bytes to ``path`` atomically (``.npz`` appended if missing)."""
+    path = Path(path)
+    if path.suffix != ".npz":
+        path = path.with_name(path.name + ".npz")
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
-    with open(tmp, "wb") as f:
-        np.savez_compressed(f, **payload)
+    tmp.write_bytes(data)
     tmp.replace(path)  # a crash mid-write never leaves a truncated file under the real name
     return path
 

@@ -93,3 +93,26 @@ def test_bench_runs_and_reports_the_contract(tmp_path, capsys):
     assert r["task"] == "perch.case1" and r["trials"] == 2
     assert r["batch_over_bare"] == pytest.approx(r["batch_steps_per_s"] / r["bare_steps_per_s"])
     assert "b/a" in capsys.readouterr().out
+
+
+def test_a_study_on_a_dask_cluster_equals_the_same_study_in_process(tmp_path, short_overrides):
+    """--scheduler local (a loopback LocalCluster, files shipped back to the client) and one
+    process with another batch split give the same trials, bit for bit."""
+    pytest.importorskip("distributed")
+    from mjctl import study
+
+    kw = dict(trials=3, seed=5, overrides=short_overrides, progress=False)
+    study.compare("perch.case2", ["tsmc"], out_dir=tmp_path / "one", batch_size=3, **kw)
+    study.compare("perch.case2", ["tsmc"], out_dir=tmp_path / "dask", batch_size=1, scheduler="local", workers=2, **kw)
+    assert (tmp_path / "one" / "metrics.csv").read_text() == (tmp_path / "dask" / "metrics.csv").read_text()
+    for seed in (5, 6, 7):
+        a, _ = trajectory.load(tmp_path / "one" / "tsmc" / f"trial_{seed:05d}.npz")
+        b, _ = trajectory.load(tmp_path / "dask" / "tsmc" / f"trial_{seed:05d}.npz")
+        assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_an_unreachable_scheduler_is_a_one_line_error(capsys, short_overrides):
+    pytest.importorskip("distributed")
+    err = _err(capsys, ["compare", "perch.case1", "--controllers", "socc", "--trials", "1", "--quiet",
+                        "--scheduler", "tcp://127.0.0.1:9"])
+    assert "cannot reach a Dask scheduler" in err
