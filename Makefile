@@ -19,7 +19,8 @@ demo: setup
 	@echo "json:         $(DEMO_OUT)/results.json"
 	@echo "video:        $(DEMO_OUT)/asocc_trial0.mp4   (mjctl render FILE [--compare FILE2 ...] -o OUT.mp4)"
 
-test: setup
+test:
+	@bash scripts/setup.sh --with-browser
 	$(VENV)/bin/pytest -q
 
 lint: setup

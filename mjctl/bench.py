@@ -22,6 +22,14 @@ import numpy as np
 from mjctl import runner, trajectory
 
 
+def short_episode(duration_s: float) -> list[str]:
+    """``--set`` overrides for a perching episode of ``duration_s`` that still covers every
+    phase: staging, approach and a little perching."""
+    p = duration_s
+    return [f"perch.duration_s={p}", f"perch.staging_end_s={0.4 * p}", f"perch.approach_end_s={0.8 * p}",
+            f"perch.climb_ramp_s={0.3 * p}", f"perch.approach_ramp_s={0.3 * p}"]
+
+
 def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc", duration_s: float = 3.0,
           overrides: list[str] | None = None) -> dict:
     """Run (a), (b), (c) and return the numbers (the ``--json`` contract plus details)."""
@@ -30,11 +38,7 @@ def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc
 
     if trials < 1:
         raise ValueError(f"--trials must be >= 1, got {trials}")
-    # a short episode that still covers the phases: staging, approach, a little perching
-    p = duration_s
-    short = [f"perch.duration_s={p}", f"perch.staging_end_s={0.4 * p}", f"perch.approach_end_s={0.8 * p}",
-             f"perch.climb_ramp_s={0.3 * p}", f"perch.approach_ramp_s={0.3 * p}"]
-    overrides = short + list(overrides or [])
+    overrides = short_episode(duration_s) + list(overrides or [])
     cfg = registry.config(task, overrides)
     entry = registry.entry(task)
     scenario = entry.scenario(cfg)

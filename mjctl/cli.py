@@ -1,4 +1,4 @@
-"""``mjctl`` command line: list, run, compare, render, bench."""
+"""``mjctl`` command line: list, run, compare, view, render, bench."""
 
 from __future__ import annotations
 
@@ -41,8 +41,15 @@ def _cmd_run(args) -> int:
     env = registry.load(args.task, seed=args.seed, overrides=args.set)
     sc = env.task.scenario
     controller = make(args.controller, sc.params, sc.cfg.sim.control_dt_s, _gains(args.gain))
+    viewer = None
+    if args.view:
+        from mjctl import viewer as viewer_mod
+
+        viewer = viewer_mod.start([], host=args.host, port=args.port, live_model_xml=sc.spec_xml)
+        _announce(viewer, args)
     t0 = time.perf_counter()
-    result = run_episode(env, controller, task_name=args.task)
+    result = run_episode(env, controller, task_name=args.task,
+                         on_step=viewer.live_update if viewer is not None else None)
     wall = time.perf_counter() - t0
     path = trajectory.save(args.output, result.arrays, result.meta)
     a = result.arrays
@@ -53,6 +60,31 @@ def _cmd_run(args) -> int:
             m = metrics.tracking_metrics(a["time"], a[f"err/{ch}"])
             print(f"  {ch:5s} " + "  ".join(f"{k} {v:.4f}" for k, v in m.items()))
     print(f"trajectory: {path}")
+    if viewer is not None:
+        viewer.set_runs([viewer_mod.run_from_arrays(result.arrays, result.meta, viewer_mod.PALETTE[0], str(path))])
+        print("replaying in the viewer; Ctrl-C to stop")
+        viewer_mod.serve_forever(viewer)
+    return 0
+
+
+def _announce(viewer, args) -> None:
+    url = f"http://{args.host}:{args.port}"
+    print(f"viewer: {url}", flush=True)
+    if not args.no_browser:
+        import webbrowser
+
+        try:
+            webbrowser.open(url)
+        except Exception:  # no browser on a headless machine: the URL is printed
+            pass
+
+
+def _cmd_view(args) -> int:
+    from mjctl import viewer
+
+    v = viewer.start(args.paths, host=args.host, port=args.port)
+    _announce(v, args)
+    viewer.serve_forever(v)
     return 0
 
 
@@ -104,6 +136,12 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _viewer_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback only)")
+    p.add_argument("--port", type=int, default=8080)
+    p.add_argument("--no-browser", action="store_true", help="do not try to open a browser")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mjctl", description="MuJoCo flight-control sandbox")
     sub = p.add_subparsers(dest="command", required=True)
@@ -118,7 +156,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     run.add_argument("--gain", action="append", default=[], metavar="NAME=VALUE")
     run.add_argument("-o", "--output", default="run.npz")
+    run.add_argument("--view", action="store_true", help="stream the run to the web viewer while it simulates")
+    _viewer_args(run)
     run.set_defaults(func=_cmd_run)
+    view = sub.add_parser("view", help="browse trajectories (files, or one study folder) in a web viewer")
+    view.add_argument("paths", nargs="+", metavar="FILE|DIR")
+    _viewer_args(view)
+    view.set_defaults(func=_cmd_view)
 
     cmp_ = sub.add_parser("compare", help="Monte Carlo comparison of controllers (paired seeds)")
     cmp_.add_argument("task")

@@ -105,8 +105,10 @@ def episode_meta(task_name: str, scenario, controller, seed: int, status: str) -
             "error_channels": list(scenario.error_channels), "model_xml": scenario.spec_xml}
 
 
-def run_episode(env, controller, task_name: str = "") -> TrialResult:
-    """One episode through the dm-control Environment ``env`` with ``controller``."""
+def run_episode(env, controller, task_name: str = "",
+                on_step: Callable[[int, np.ndarray], None] | None = None) -> TrialResult:
+    """One episode through the dm-control Environment ``env`` with ``controller``;
+    ``on_step(k, qpos)`` after each control period (the live viewer uses it)."""
     task, physics = env.task, env.physics
     sc = task.scenario
     controller.reset(1)
@@ -128,6 +130,8 @@ def run_episode(env, controller, task_name: str = "") -> TrialResult:
         except PhysicsError:
             status = "diverged"
             break
+        if on_step is not None:
+            on_step(k, physics.data.qpos)
         if timestep.last():
             status = task.status
             break

@@ -6,6 +6,10 @@ cd "$(dirname "$0")/.."
 
 PY=${PYTHON:-python3}
 need_apt=()
+# --with-browser: Debian's Chromium for the viewer's browser test (make test passes it)
+if [ "${1:-}" = "--with-browser" ] && ! command -v chromium >/dev/null 2>&1; then
+  need_apt+=(chromium)
+fi
 $PY -c "import venv, ensurepip" 2>/dev/null || need_apt+=(python3-venv python3-pip)
 # Mesa's EGL (llvmpipe) for headless rendering; MuJoCo's bindings need libGL to import.
 for lib in libEGL.so.1 libGL.so.1 libOpenGL.so.0; do
