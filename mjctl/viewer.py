@@ -14,6 +14,7 @@ is served from the viser package (no internet needed).
 from __future__ import annotations
 
 import ipaddress
+import json
 import sys
 import threading
 import time
@@ -31,6 +32,7 @@ VISIBLE_GROUPS = 3  # MuJoCo's viewer shows geom groups 0, 1 and 2 by default
 SPEEDS = ("0.1", "0.25", "0.5", "1", "2", "4")
 FORCE_SCALE_M_PER_N = 0.5  # contact-force arrows: 0.5 m per newton (the perching quadrotor weighs 0.27 N)
 ACCEL_SCALE_S2 = 0.1  # disturbance arrows: 0.1 m per m/s^2
+FOLLOW_OFFSET_M = np.array([-0.15, -0.45, 0.12])  # follow camera's start: behind-left of and above the vehicle
 
 
 class ViewerError(ValueError):
@@ -175,7 +177,11 @@ def study_index(folder: Path) -> dict[str, dict[int, Path]]:
         except ValueError:
             continue
         index.setdefault(f.parent.name, {})[seed] = f
-    return index
+    try:  # the study's own controller order (summary.json), else alphabetical
+        order = list(json.loads((folder / "summary.json").read_text())["results"])
+    except (OSError, ValueError, KeyError, TypeError):
+        order = []
+    return {c: index[c] for c in [c for c in order if c in index] + [c for c in index if c not in order]}
 
 
 def series_names(arrays: dict[str, np.ndarray]) -> list[str]:
@@ -291,6 +297,7 @@ class Viewer:
             box.on_update(lambda _: self._refresh_overlays())
         for i, pick in enumerate(self.plot_pick):
             pick.on_update(lambda _, i=i: self._update_plot(i))
+        self.follow.on_update(lambda _: self._start_following())
 
     def _load_study_selection(self) -> None:
         seed = int(self.trial_pick.value)
@@ -506,6 +513,18 @@ class Viewer:
             handle = self._overlays.pop(name, None)
             if handle is not None:
                 handle.remove()
+
+    def _start_following(self) -> None:
+        """Follow mode starts close to the first run's vehicle, seen from its left side; the
+        user's orbit then sets the offset kept from frame to frame."""
+        if not (self.follow.value and self.runs):
+            return
+        run = self.runs[0]
+        com = run.body_pos[run.index_at(float(self.time[int(self.slider.value)])), 1]
+        for client in self.server.get_clients().values():
+            client.camera.look_at = com
+            client.camera.position = com + FOLLOW_OFFSET_M
+        self.show_frame(int(self.slider.value))
 
     def _frame_camera(self) -> None:
         """Initial camera: the first run's flown path from the side, slightly above."""
