@@ -18,6 +18,7 @@ demo: setup
 	@echo "trajectories: $(DEMO_OUT)/<controller>/trial_<seed>.npz   (mjctl.trajectory.load)"
 	@echo "json:         $(DEMO_OUT)/results.json"
 	@echo "video:        $(DEMO_OUT)/asocc_trial0.mp4   (mjctl render FILE [--compare FILE2 ...] -o OUT.mp4)"
+	@echo "viewer:       $(VENV)/bin/mjctl view $(DEMO_OUT)   (then open http://127.0.0.1:8080)"
 
 test:
 	@bash scripts/setup.sh --with-browser

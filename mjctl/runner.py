@@ -102,7 +102,8 @@ def episode_meta(task_name: str, scenario, controller, seed: int, status: str) -
             "seed": int(seed), "status": status, "config": to_dict(scenario.cfg),
             "control_dt_s": scenario.cfg.sim.control_dt_s, "physics_dt_s": scenario.cfg.sim.physics_dt_s,
             "versions": {"mjctl": __version__, "mujoco": mujoco.__version__},
-            "error_channels": list(scenario.error_channels), "model_xml": scenario.spec_xml}
+            "error_channels": list(scenario.error_channels), "model_xml": scenario.spec_xml,
+            "asset_hashes": getattr(scenario, "asset_hashes", {})}
 
 
 def run_episode(env, controller, task_name: str = "",

@@ -3,8 +3,8 @@
 Arrays: ``time`` (K,), ``qpos``, ``qvel``, ``ctrl``, ``act`` and named channel groups
 ``obs/...``, ``ref/...``, ``err/...``, ``cmd/...``, ``diag/...``, ``truth/...`` (first axis K,
 the control-rate samples).  ``meta`` holds UTF-8 JSON: schema name and version, task,
-controller, gains, seed, exit status, config, versions and the compiled scene's MJCF, so the
-file replays without the source tree.
+controller, gains, seed, exit status, config, versions, the compiled scene's MJCF and the
+SHA-256 of the asset files it came from, so the file replays without the source tree.
 """
 
 from __future__ import annotations

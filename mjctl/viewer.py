@@ -362,10 +362,10 @@ class Viewer:
             color, alpha = geom_color(model, g)
             if self._tint:
                 color = run.color
-            self._nodes.append(scene.add_mesh_simple(
-                f"/runs/r{r}/body{b}/geom{g}", v, f, color=color, opacity=alpha if alpha < 1 else None,
-                side="double", cast_shadow=False, receive_shadow=False, position=model.geom_pos[g],
-                wxyz=model.geom_quat[g]))
+            # a child of the body's frame: removed with it
+            scene.add_mesh_simple(f"/runs/r{r}/body{b}/geom{g}", v, f, color=color,
+                                  opacity=alpha if alpha < 1 else None, side="double", cast_shadow=False,
+                                  receive_shadow=False, position=model.geom_pos[g], wxyz=model.geom_quat[g])
         return frames
 
     def _add_paths(self, r: int, run: Run) -> None:
@@ -415,7 +415,9 @@ class Viewer:
 
     # plots -------------------------------------------------------------------
     def _update_plot(self, i: int) -> None:
-        """(Re)draw plot i: the chosen series of every run, plus a marker at the current frame."""
+        """(Re)draw plot i: the chosen series of every run, with a marker at the current frame
+        (a second copy of each line that draws only the point of the frame: uPlot's
+        ``points.filter``; NaN gaps would break its auto-range)."""
         from viser import uplot
 
         name = self.plot_pick[i].value
@@ -425,34 +427,33 @@ class Viewer:
         if not self.runs or name == "-":
             return
         t = self.time
-        data, specs = [t], [uplot.Series(label="t (s)")]
+        lines, specs = [], []
         for run in self.runs:
             y = series(run.arrays, name)
             if y is None:
                 continue
-            data.append(np.interp(t, run.time, y))
+            lines.append(np.nan_to_num(np.interp(t, run.time, y), nan=0.0, posinf=0.0, neginf=0.0))
             specs.append(uplot.Series(label=run.label, stroke=_hex(run.color), width=1.5))
-        self._plot_lines[i] = data
-        marker = np.full_like(t, np.nan)
-        data = data + [marker for _ in data[1:]]
-        specs = specs + [uplot.Series(label="now", stroke=s["stroke"], width=0, points={"show": True, "size": 9})
-                         for s in specs[1:]]
+        if not lines:
+            return
+        self._plot_lines[i] = (specs, len(t))
         with self.plots_folder:
-            self.plots[i] = self.server.gui.add_uplot(tuple(data), tuple(specs), title=name, aspect=1.6,
-                                                      order=self.plot_pick[i].order + 0.5)
-        self._move_markers(i, int(self.slider.value))
+            self.plots[i] = self.server.gui.add_uplot(
+                (t, *lines, *lines), self._plot_series(i, int(self.slider.value)), title=name, aspect=1.6,
+                scales={"x": {"time": False}}, order=self.plot_pick[i].order + 0.5)
+
+    def _plot_series(self, i: int, k: int) -> tuple:
+        from viser import uplot
+
+        specs, n = self._plot_lines[i]
+        k = int(min(k, n - 1))
+        markers = [uplot.Series(label="now", stroke=s["stroke"], width=0, points={"show": True, "size": 9, "filter": (k,)})
+                   for s in specs]
+        return (uplot.Series(label="t (s)"), *specs, *markers)
 
     def _move_markers(self, i: int, k: int) -> None:
-        plot, lines = self.plots[i], self._plot_lines[i]
-        if plot is None or lines is None:
-            return
-        k = min(k, len(lines[0]) - 1)
-        markers = []
-        for y in lines[1:]:
-            m = np.full_like(y, np.nan)
-            m[k] = y[k]
-            markers.append(m)
-        plot.data = tuple(lines) + tuple(markers)
+        if self.plots[i] is not None and self._plot_lines[i] is not None:
+            self.plots[i].series = self._plot_series(i, k)
 
     # frames ------------------------------------------------------------------
     def show_frame(self, k: int) -> None:

@@ -225,6 +225,11 @@ class PerchScenario:
 
     # ---------------------------------------------------------------- the model
     @cached_property
+    def asset_hashes(self) -> dict[str, str]:
+        """SHA-256 of the scene, the vehicle model and its params.toml (for trajectory files)."""
+        return assets.hashes(assets.scene_files(*SCENE) + [assets.path(*VEHICLE_PARAMS)])
+
+    @cached_property
     def spec_xml(self) -> str:
         """The compiled scene's MJCF (wall placed and tilted), for trajectory files."""
         spec, _ = self._build()

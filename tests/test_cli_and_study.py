@@ -31,6 +31,13 @@ def test_run_writes_a_trajectory(tmp_path, short_overrides, capsys):
     arrays, meta = trajectory.load(out)
     assert meta["seed"] == 4 and meta["controller"] == "socc" and meta["status"] in ("completed", "time_limit")
     assert "<mujoco" in meta["model_xml"]
+    import hashlib
+
+    from mjctl import assets
+
+    assert set(meta["asset_hashes"]) == {"scenes/perch_wall.xml", "quadrotor/model.xml", "quadrotor/params.toml"}
+    for rel, digest in meta["asset_hashes"].items():
+        assert hashlib.sha256(assets.path(*rel.split("/")).read_bytes()).hexdigest() == digest
     for key in ("truth/arm_contact", "truth/contact_force", "err/pitch", "obs/position", "ref/pitch"):
         assert key in arrays and arrays[key].shape[0] == arrays["time"].shape[0]
 

@@ -173,3 +173,35 @@ def test_the_viewer_page_in_chromium(two_runs, tmp_path):
     finally:
         proc.terminate()
         proc.wait(timeout=10)
+
+
+def test_live_view_poses_the_model_and_a_study_folder_opens_with_its_picker(two_runs, tmp_path):
+    """Server side, no browser: run --view's live updates, and a study folder's trial and
+    controller picker."""
+    sc = registry.entry("perch.case1").scenario(registry.config("perch.case1"))
+    v = viewer.start([], port=_free_port(), live_model_xml=sc.spec_xml)
+    try:
+        qpos = np.array([0.3, -0.2, 0.9, 1.0, 0.0, 0.0, 0.0])
+        v.live_update(0, qpos, min_interval_s=0.0)
+        np.testing.assert_allclose(v.bodies[0][1].position, qpos[:3])
+    finally:
+        v.server.stop()
+    study = tmp_path / "study"
+    for i, (ctrl, path) in enumerate(zip(("tsmc", "asocc"), two_runs, strict=True)):
+        (study / ctrl).mkdir(parents=True)
+        shutil.copy(path, study / ctrl / "trial_00000.npz")
+        shutil.copy(path, study / ctrl / f"trial_0000{i + 1}.npz")
+    (study / "summary.json").write_text('{"results": {"asocc": {}, "tsmc": {}}}')
+    v = viewer.start([str(study)], port=_free_port())
+    try:
+        assert [r.label for r in v.runs] == ["asocc", "tsmc"]  # the study's order
+        v.controller_pick["tsmc"].value = False
+        assert [r.label for r in v.runs] == ["asocc"]
+        v.trial_pick.value = "2"  # only asocc has trial 2
+        assert [r.label for r in v.runs] == ["asocc"]
+        v.slider.value = 700
+        v.show_frame(700)
+        run = v.runs[0]
+        np.testing.assert_allclose(v.bodies[0][1].position, run.body_pos[run.index_at(float(v.time[700])), 1])
+    finally:
+        v.server.stop()
