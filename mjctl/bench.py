@@ -11,9 +11,7 @@ Ratios b/a and c/a are what to compare across machines, never the absolute numbe
 from __future__ import annotations
 
 import resource
-import tempfile
 import time
-from pathlib import Path
 
 import mujoco
 import mujoco.batch
@@ -61,8 +59,10 @@ def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc
     results = runner.run_batch(scenario, ctrl, np.arange(trials), task_name=task)
     wall_b = time.perf_counter() - t0
     batch_rate = sum(r.length for r in results) * scenario.n_sub / wall_b
-    with tempfile.TemporaryDirectory() as tmp:
-        size = trajectory.save(Path(tmp) / "t.npz", results[0].arrays, results[0].meta).stat().st_size
+    # bytes written per trial: at the control rate, and at a study's default 100 Hz log rate
+    size = len(trajectory.encode(results[0].arrays, results[0].meta))
+    every = max(1, int(round(0.01 / cfg.sim.control_dt_s)))
+    size_logged = len(trajectory.encode({k: v[::every] for k, v in results[0].arrays.items()}, results[0].meta))
 
     # (c) one episode through dm-control
     env = registry.load(task, seed=0, overrides=overrides)
@@ -79,7 +79,7 @@ def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc
             "physics_dt_s": dt, "control_dt_s": cfg.sim.control_dt_s,
             "realtime_factor": {"bare": bare * dt, "batch": batch_rate * dt, "episode": episode_rate * dt},
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
-            "bytes_per_trial_full_rate": size}
+            "bytes_per_trial_full_rate": size, "bytes_per_trial_100hz": size_logged}
 
 
 def format_report(r: dict) -> str:
@@ -92,5 +92,6 @@ def format_report(r: dict) -> str:
         f"   b/a = {r['batch_over_bare']:.3f}",
         f"  (c) one dm-control episode     : {r['episode_steps_per_s']:12.0f} physics steps/s  (x{rtf['episode']:.2f} real time)"
         f"   c/a = {r['episode_over_bare']:.4f}",
-        f"  peak memory {r['peak_rss_mb']:.0f} MB; one trajectory at the control rate {r['bytes_per_trial_full_rate'] / 1e6:.1f} MB",
+        f"  peak memory {r['peak_rss_mb']:.0f} MB; bytes written per trial: {r['bytes_per_trial_full_rate'] / 1e6:.2f} MB "
+        f"at the control rate, {r['bytes_per_trial_100hz'] / 1e6:.2f} MB at a study's 100 Hz",
     ])
