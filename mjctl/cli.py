@@ -96,7 +96,7 @@ def _cmd_compare(args) -> int:
     t0 = time.perf_counter()
     summary = study.compare(args.task, controllers, args.trials, seed=args.seed, workers=args.workers,
                             out_dir=out, overrides=args.set, gains=_gains(args.gain), progress=not args.quiet,
-                            log_hz=args.log_hz, scheduler=args.scheduler)
+                            log_hz=args.log_hz, scheduler=args.scheduler, batch_size=args.batch_size)
     wall = time.perf_counter() - t0
     print((out / "table.md").read_text())
     if args.json:
@@ -170,6 +170,7 @@ def build_parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--trials", type=int, default=10)
     cmp_.add_argument("--seed", type=int, default=0)
     cmp_.add_argument("--workers", type=int, default=1)
+    cmp_.add_argument("--batch-size", type=int, default=100, help="trials per lock-step batch (one job)")
     cmp_.add_argument("--scheduler", default=None, metavar="ADDRESS|local",
                       help="run batches on a Dask cluster (tcp://host:port), or 'local' for a loopback LocalCluster")
     cmp_.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")

@@ -32,10 +32,14 @@ class TrialResult:
     status: str
     arrays: dict[str, np.ndarray]
     meta: dict = field(default_factory=dict)
+    # ``time`` and ``err/<channel>`` at every control sample, for metrics; ``arrays`` may be
+    # logged at a lower rate (``log_every``)
+    metric_arrays: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def length(self) -> int:
-        return int(self.arrays["time"].shape[0])
+        """Control samples the trial ran (its logged arrays may hold fewer)."""
+        return int((self.metric_arrays or self.arrays)["time"].shape[0])
 
 
 class _Recorder:
@@ -63,6 +67,10 @@ class _Recorder:
     def trial(self, i: int, length: int) -> dict[str, np.ndarray]:
         return {k: v[:length, i] for k, v in self.buffers.items()}
 
+    def trial_row(self, r: int) -> dict[str, np.ndarray]:
+        """Row r of every channel, (n, ...) arrays (a sample as ``add`` takes it)."""
+        return {k: v[r] for k, v in self.buffers.items()}
+
 
 def _sample(time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.ndarray]:
     """Sample k of the recorded channels, (n, ...) arrays.  Channels that are functions of
@@ -76,17 +84,32 @@ def _sample(time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.nd
     return out
 
 
-def _derive(scenario, recorder: _Recorder, draws: dict[str, np.ndarray]) -> None:
-    """Add the scenario's derived channels (``err/...``, ``truth/...``) to the recorded ones,
-    computed over all K x n samples in one vectorised call (element-wise, so each value is
-    bit-identical to computing it at its own step), and drop the raw sensordata."""
+def _flat(recorder: _Recorder) -> dict[str, np.ndarray]:
+    """The recorder's filled rows as (K * n, ...) arrays, sample-major."""
+    k, n = recorder.k, recorder.n
+    return {key: v[:k].reshape((k * n,) + v.shape[2:]) for key, v in recorder.buffers.items()}
+
+
+def _in_chunks(fn, m: int, chunk: int = 4096) -> dict[str, np.ndarray]:
+    """``fn(slice)`` over row blocks of ``chunk``, concatenated: element-wise functions give the
+    same values, and blocks that fit in cache are several times faster than one huge call."""
+    parts = [fn(slice(i, min(i + chunk, m))) for i in range(0, m, chunk)]
+    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+
+def _derive(scenario, recorder: _Recorder, draws: dict[str, np.ndarray], sample_k: np.ndarray) -> None:
+    """Add the scenario's derived channels (``err/...``, ``truth/...``) to ``recorder``'s rows,
+    whose control-period index is ``sample_k`` (rows, n) (or (rows,) for all trials alike),
+    in one vectorised call (element-wise, so each value is bit-identical to computing it at its
+    own step), and drop the raw sensordata."""
     k, n = recorder.k, recorder.n
     if k == 0:
         return
-    flat = {key: v[:k].reshape((k * n,) + v.shape[2:]) for key, v in recorder.buffers.items()}
-    sample_index = np.repeat(np.arange(k), n)
+    flat = _flat(recorder)
+    sample_index = np.broadcast_to(np.asarray(sample_k).reshape(k, -1), (k, n)).reshape(-1)
     trial_index = np.tile(np.arange(n), k)
-    derived = scenario.derived_channels(flat, sample_index, trial_index, draws)
+    derived = _in_chunks(lambda rows: scenario.derived_channels(
+        {key: v[rows] for key, v in flat.items()}, sample_index[rows], trial_index[rows], draws), k * n)
     for key, v in derived.items():
         full = np.zeros((recorder.capacity, n) + v.shape[1:])
         full[:k] = v.reshape((k, n) + v.shape[1:])
@@ -136,14 +159,22 @@ def run_episode(env, controller, task_name: str = "",
         if timestep.last():
             status = task.status
             break
-    _derive(sc, recorder, task.draws)
-    return TrialResult(seed, status, recorder.trial(0, recorder.k),
-                       episode_meta(task_name, sc, controller, seed, status))
+    _derive(sc, recorder, task.draws, np.arange(recorder.k))
+    arrays = recorder.trial(0, recorder.k)
+    return TrialResult(seed, status, arrays, episode_meta(task_name, sc, controller, seed, status),
+                       {key: v for key, v in arrays.items() if key == "time" or key.startswith("err/")})
 
 
 def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0,
-              on_step: Callable[[int], None] | None = None) -> list[TrialResult]:
-    """Trials with ``seeds`` in lock-step on one ``mujoco.batch.Batch``; results in seed order."""
+              on_step: Callable[[int], None] | None = None, log_every: int = 1) -> list[TrialResult]:
+    """Trials with ``seeds`` in lock-step on one ``mujoco.batch.Batch``; results in seed order.
+
+    ``arrays`` keep every ``log_every``-th control sample and each trial's last one;
+    ``metric_arrays`` (time and errors) keep every sample.  With ``log_every = 1`` trial k is
+    bit-identical to a dm-control episode with seed k.
+    """
+    if log_every < 1:
+        raise ValueError(f"log_every must be >= 1, got {log_every}")
     seeds = np.asarray(seeds, dtype=np.int64)
     n = seeds.shape[0]
     model = scenario.build_model()
@@ -159,37 +190,78 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
     batch.forward()
     state = scenario.state_views(qpos, qvel, act)
     controller.reset(n)
-    recorder = _Recorder(n, scenario.n_control)
+    n_control = scenario.n_control
+    log = _Recorder(n, -(-n_control // log_every))  # samples k = 0, L, 2L, ...
+    metric = _Recorder(n, n_control)  # what the errors need, every sample
+    latest = _Recorder(n, 1)  # the last sample, for trials that end between logged ones
+    final = _Recorder(n, 1)
+    final_k = np.zeros(n, dtype=np.int64)
     status = np.full(n, "running", dtype=object)
-    length = np.full(n, scenario.n_control)
+    length = np.full(n, n_control)
     active = np.ones(n, bool)
+    ids = None  # the simulations still running (None: all)
     dt = scenario.cfg.sim.control_dt_s
-    for k in range(scenario.n_control):
+    for k in range(n_control):
         t = k * dt
         obs = scenario.observe(k, state, draws, sensordata)
         ref = scenario.reference(t, draws)
         cmd = controller(t, obs, ref)
-        recorder.add(_sample(time_now, state, sensordata, obs, ref, cmd, controller.diagnostics()))
-        ctrl[active] = cmd[active]
-        ids = None if active.all() else np.flatnonzero(active)
+        sample = _sample(time_now, state, sensordata, obs, ref, cmd, controller.diagnostics())
+        metric.add({key: sample[key] for key in ("time", *scenario.metric_keys)})
+        logged = k % log_every == 0
+        if logged:
+            log.add(sample)
+        else:
+            latest.k = 0
+            latest.add(sample)
+        all_active = ids is None
+        if all_active:  # the common case: plain copies, no boolean indexing
+            ctrl[:] = cmd
+        else:
+            ctrl[active] = cmd[active]
         every = scenario.force_every
         for _ in range(scenario.n_sub // every):
             wrench = scenario.wrench(time_now.copy(), k, state, draws)
-            xfrc[active, bid] = wrench[active]
+            if all_active:
+                xfrc[:, bid] = wrench
+            else:
+                xfrc[active, bid] = wrench[active]
             batch.step(ids=ids, nstep=every)
             scenario.refresh_state(state)
         contact = scenario.contact(sensordata)
         scenario.update_mission((k + 1) * dt, state, contact, draws)
-        now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= scenario.n_control)
+        now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= n_control)
         ended = active & (now != "running")
         status[ended] = now[ended]
         length[ended] = k + 1
-        active &= ~ended
+        if not logged and ended.any():
+            if not final.buffers:
+                final.add(latest.trial_row(0))
+            for key, buf in final.buffers.items():
+                buf[0, ended] = latest.buffers[key][0, ended]
+            final_k[ended] = k
         if on_step is not None:
             on_step(k)
-        if not active.any():
-            break
-    _derive(scenario, recorder, draws)
-    return [TrialResult(int(seeds[i]), str(status[i]), recorder.trial(i, int(length[i])),
-                        episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])))
-            for i in range(n)]
+        if ended.any():
+            active &= ~ended
+            if not active.any():
+                break
+            ids = np.flatnonzero(active)
+    _derive(scenario, log, draws, np.arange(log.k) * log_every)
+    flat = _flat(metric)
+    errors = _in_chunks(lambda rows: {"err": scenario.metric_errors({key: v[rows] for key, v in flat.items()})},
+                        metric.k * n)["err"].reshape(metric.k, n, -1)
+    if final.buffers:
+        final.k = 1
+        _derive(scenario, final, draws, final_k[None])
+    results = []
+    for i in range(n):
+        last = int(length[i]) - 1
+        arrays = log.trial(i, last // log_every + 1)
+        if last % log_every:
+            arrays = {key: np.concatenate([v, final.buffers[key][:1, i]]) for key, v in arrays.items()}
+        m = {"time": metric.buffers["time"][:last + 1, i]}
+        m.update({f"err/{ch}": errors[:last + 1, i, j] for j, ch in enumerate(scenario.error_channels)})
+        meta = {**episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])), "log_every": log_every}
+        results.append(TrialResult(int(seeds[i]), str(status[i]), arrays, meta, m))
+    return results

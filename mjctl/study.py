@@ -16,8 +16,6 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from mjctl import metrics, trajectory
 from mjctl.runner import run_batch
 
@@ -43,8 +41,9 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
          nthread: int, log_every: int = 1, return_files: bool = False) -> list[TrialRecord]:
     """Run ``seeds`` of one controller as one batch (top level: picklable for workers).
 
-    Metrics use every control sample; the trajectory files keep every ``log_every``-th one
-    (and the last), so that a 500-trial study stays a few hundred MB.  Files are written under
+    Metrics use every control sample; the trajectories are recorded and kept at every
+    ``log_every``-th one (and the last), so that a 500-trial study stays a few hundred MB on
+    disk and a batch a few hundred MB in memory.  Files are written under
     ``out_dir``, or with ``return_files`` handed back in ``TrialRecord.file_bytes`` (a worker
     on another machine need not see the client's disk).
     """
@@ -58,14 +57,12 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
         scenario = entry.scenario(cfg)
         ctrl = make(controller, scenario.params, cfg.sim.control_dt_s, gains)
         records = []
-        for res in run_batch(scenario, ctrl, chunk, task_name=task, nthread=nthread):
-            a = res.arrays
-            m = {ch: metrics.tracking_metrics(a["time"], a[f"err/{ch}"]) for ch in scenario.error_channels} \
+        for res in run_batch(scenario, ctrl, chunk, task_name=task, nthread=nthread, log_every=log_every):
+            full = res.metric_arrays  # every control sample
+            m = {ch: metrics.tracking_metrics(full["time"], full[f"err/{ch}"]) for ch in scenario.error_channels} \
                 if res.length >= 2 else {}
             path = Path(out_dir) / controller / f"trial_{res.seed:05d}.npz"
-            keep = np.unique(np.r_[np.arange(0, res.length, log_every), res.length - 1]) if res.length else []
-            meta = {**res.meta, "log_every": log_every}
-            data = trajectory.encode({k: v[keep] for k, v in a.items()}, meta)
+            data = trajectory.encode(res.arrays, res.meta)
             if not return_files:
                 trajectory.write_bytes(path, data)
             records.append(TrialRecord(controller, res.seed, res.status, res.length, m, str(path),
@@ -87,7 +84,7 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
 
 def compare(task: str, controllers: list[str], trials: int, seed: int = 0, workers: int = 1,
             out_dir: str | Path = "out/study", overrides: list[str] | None = None,
-            gains: dict | None = None, batch_size: int = 50, progress: bool = True, log_hz: float | None = 100.0,
+            gains: dict | None = None, batch_size: int = 100, progress: bool = True, log_hz: float | None = 100.0,
             scheduler: str | None = None) -> dict:
     """Run the study; write metrics.csv, summary.json, table.md and figures; return the summary.
 
@@ -118,9 +115,12 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     control_dt = registry.config(task, overrides).sim.control_dt_s
     log_every = 1 if not log_hz else max(1, int(round(1.0 / (log_hz * control_dt))))
     seeds = [seed + i for i in range(trials)]
+    if batch_size < 1:
+        raise ValueError(f"--batch-size must be >= 1, got {batch_size}")
     chunks = [seeds[i:i + batch_size] for i in range(0, trials, batch_size)]
+    work = _balance([(c, ch) for c in controllers for ch in chunks], workers)
     jobs = [(task, overrides, c, gains or {}, ch, str(out), 1 if workers > 1 or scheduler else 0, log_every,
-             bool(scheduler)) for c in controllers for ch in chunks]
+             bool(scheduler)) for c, ch in work]
     records: list[TrialRecord] = []
     bar = _progress(len(jobs), progress)
     if scheduler:
@@ -144,6 +144,21 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     summary = summarize(task, trials, seed, controllers, records)
     write_outputs(out, task, summary, records)
     return summary
+
+
+def _balance(work: list[tuple[str, list[int]]], workers: int) -> list[tuple[str, list[int]]]:
+    """Split the last batches in halves until the count is a multiple of ``workers``, so that
+    the last round of jobs keeps every worker busy (5 batches of 100 on 2 workers: 4 x 100 and
+    2 x 50).  Trials are seeded one by one, so the split never changes a result."""
+    work = list(work)
+    i = len(work) - 1
+    while workers > 1 and len(work) % workers and i >= 0:
+        c, seeds = work[i]
+        if len(seeds) > 1:
+            half = len(seeds) // 2
+            work[i:i + 1] = [(c, seeds[:half]), (c, seeds[half:])]
+        i -= 1
+    return work
 
 
 def _run_on_dask(jobs: list[tuple], scheduler: str, workers: int):

@@ -20,7 +20,7 @@ from mjctl.controllers import make
 from mjctl.tasks import registry
 
 SCENARIO_PARTS = ("observe", "reference", "wrench", "refresh_state", "contact", "update_mission", "status",
-                  "derived_channels")
+                  "derived_channels", "metric_errors")
 
 
 def _timed(fn, label, acc):
@@ -38,6 +38,7 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--controller", default="asocc")
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--log-every", type=int, default=5, help="record every k-th control sample (a study's 100 Hz: 5)")
     args = ap.parse_args()
     cfg = registry.config(args.task, bench.short_episode(3.0) + args.set)
     sc = registry.entry(args.task).scenario(cfg)
@@ -52,7 +53,7 @@ def main() -> None:
     mujoco.batch.Batch.step = _timed(step, "Batch.step (physics)", acc)
     runner._Recorder.add = _timed(runner._Recorder.add, "recorder", acc)
     t0 = time.perf_counter()
-    runner.run_batch(sc, ctrl, np.arange(args.trials))
+    runner.run_batch(sc, ctrl, np.arange(args.trials), log_every=args.log_every)
     total = time.perf_counter() - t0
     mujoco.batch.Batch.step = step
     per = 1e6 / sc.n_control

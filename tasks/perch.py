@@ -402,6 +402,16 @@ class PerchScenario:
         return self._dist_amp * np.sin(self._dist_w * t + draws["phase"][trials]) + draws["offset"][trials] \
             + draws["noise"][trials, k]
 
+    # what the tracking errors depend on: recorded at every control sample for the metrics
+    metric_keys = ("qpos", "ref/position", "ref/pitch", "ref/yaw", "ref/perching")
+
+    def metric_errors(self, samples: dict[str, np.ndarray]) -> np.ndarray:
+        """Errors (m, 6) of m rows of ``metric_keys`` samples."""
+        q = samples["qpos"]
+        state = self.state_views(q, np.zeros((q.shape[0], 6)), np.zeros((q.shape[0], 4)))
+        ref = {key[4:]: v for key, v in samples.items() if key.startswith("ref/")}
+        return self.errors(state, ref)
+
     def derived_channels(self, samples: dict[str, np.ndarray], k: np.ndarray, trial: np.ndarray,
                          draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Channels that are functions of the recorded ones, for m samples at once: ``samples``

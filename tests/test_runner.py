@@ -84,3 +84,35 @@ def test_divergence_ends_the_trial_with_its_data_and_spares_the_others(short_ove
     assert np.all(np.isfinite(results[1].arrays["time"]))
     for r in (results[0], results[2]):
         assert r.status in ("completed", "time_limit") and r.length == sc.n_control
+
+
+def test_logging_at_a_lower_rate_keeps_every_logged_sample_and_full_rate_errors(short_overrides):
+    """log_every = 7 keeps samples 0, 7, 14, ... and each trial's last one, bit-identical to
+    the full-rate run; the metric arrays still hold every control sample's error. A trial
+    that ends between logged samples (diverged here) ends on its own last sample."""
+    cfg = registry.config("perch.case1", short_overrides)
+
+    def run(log_every):
+        sc = registry.entry("perch.case1").scenario(cfg)
+        real = sc.wrench
+
+        def exploding(t, k, state, draws):
+            w = real(t, k, state, draws)
+            w[(draws["seed"] == 1) & (t > 1.0), 3:] = 1e12
+            return w
+
+        sc.wrench = exploding
+        return runner.run_batch(sc, make("tsmc", sc.params, cfg.sim.control_dt_s), [0, 1], "perch.case1",
+                                log_every=log_every)
+
+    full, sparse = run(1), run(7)
+    for a, b in zip(full, sparse, strict=True):
+        assert a.status == b.status and a.length == b.length
+        keep = np.unique(np.r_[np.arange(0, a.length, 7), a.length - 1])
+        assert a.arrays.keys() == b.arrays.keys()
+        for key in a.arrays:
+            np.testing.assert_array_equal(a.arrays[key][keep], b.arrays[key], err_msg=key)
+        for key in b.metric_arrays:
+            np.testing.assert_array_equal(a.arrays[key], b.metric_arrays[key], err_msg=key)
+    # both ends are between logged samples: the diverged trial's and the full episode's
+    assert full[1].status == "diverged" and (full[1].length - 1) % 7 and (full[0].length - 1) % 7
