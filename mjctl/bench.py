@@ -43,15 +43,18 @@ def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc
     model = scenario.build_model()
     n_physics = scenario.n_control * scenario.n_sub
 
-    # (a) bare physics: the same scene, hover thrust, one call for all steps
-    batch = mujoco.batch.Batch(model, nsim=trials)
-    batch.reset()
-    batch.bind("qpos")[:] = scenario.initial_qpos(trials)
-    batch.bind("ctrl")[:] = scenario.mass_true * 9.81 / 4
-    batch.forward()
-    t0 = time.perf_counter()
-    batch.step(nstep=n_physics)
-    bare = trials * n_physics / (time.perf_counter() - t0)
+    # (a) bare physics: the same scene, hover thrust, one call for all steps; the best of three
+    # (the bound: a slow outlier on a shared machine would flatter the ratios)
+    bare = 0.0
+    for _ in range(3):
+        batch = mujoco.batch.Batch(model, nsim=trials)
+        batch.reset()
+        batch.bind("qpos")[:] = scenario.initial_qpos(trials)
+        batch.bind("ctrl")[:] = scenario.mass_true * 9.81 / 4
+        batch.forward()
+        t0 = time.perf_counter()
+        batch.step(nstep=n_physics)
+        bare = max(bare, trials * n_physics / (time.perf_counter() - t0))
 
     # (b) our closed loop, N trials in lock-step
     ctrl = make(controller, scenario.params, cfg.sim.control_dt_s)
