@@ -5,10 +5,9 @@ import tomllib
 import mujoco
 import numpy as np
 import pytest
-import scipy.optimize
 
 from mjctl import assets, frames
-from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, air_data, body_forces_frd
+from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, air_data, body_forces_frd, trim_glide
 
 with open(assets.path("aerosonde", "params.toml"), "rb") as f:
     PARAMS = tomllib.load(f)
@@ -71,46 +70,56 @@ def test_rows_are_independent_of_the_batch():
         np.testing.assert_array_equal(aero_wrench(K, rot[i:i + 1], vel[i:i + 1], om[i:i + 1], surf[i:i + 1]), many[i:i + 1])
 
 
-def _trim(va):
-    """Level flight: alpha, elevator, thrust with zero net force and pitching moment (FRD)."""
-    m, g = PARAMS["vehicle"]["mass_kg"], PARAMS["vehicle"]["gravity_mps2"]
-
-    def residual(x):
-        alpha, de, thrust = x
-        f, mo = body_forces_frd(K, np.array([va]), np.array([alpha]), np.zeros(1), np.zeros((1, 3)),
-                                np.array([[0.0, de, 0.0, 0.0]]))
-        theta = alpha  # level: pitch = alpha
-        return [f[0, 0] + thrust - m * g * np.sin(theta), f[0, 2] + m * g * np.cos(theta), mo[0, 1]]
-
-    sol, info, ok, msg = scipy.optimize.fsolve(residual, [0.05, -0.1, 10.0], full_output=True)
-    assert ok == 1, msg
-    return sol
-
-
 def test_trim_exists_and_holds_open_loop_in_mujoco():
     """At 25 m/s the Aerosonde trims (alpha ~ 3 deg, elevator up, thrust ~ 10 N) and, with the
     trim inputs held and MuJoCo integrating the rigid body, stays level for 3 s."""
     va = 25.0
-    alpha, de, thrust = _trim(va)
-    assert 0.0 < alpha < 0.15 and de < 0.0 and 0.0 < thrust < 60.0
+    trim = trim_glide(K, PARAMS["vehicle"]["mass_kg"], va, 0.0, 0.0, thrust_max_n=100.0)
+    assert 0.0 < trim["alpha"] < 0.15 and trim["elevator"] < 0.0 and 0.0 < trim["thrust"] < 60.0
     model = mujoco.MjModel.from_xml_path(str(assets.path("scenes", "sky.xml")))
+    _hold(model, "aerosonde", K, trim, va, 0.0, flap=0.0)
+
+
+def _hold(model, body_name, k, trim, va, gamma, flap, seconds=3.0):
+    """Fly the trim open loop in MuJoCo; assert the path, speed and attitude hold."""
     data = mujoco.MjData(model)
-    body = model.body("aerosonde").id
-    # nose up by alpha: a rotation about FLU +y by -alpha
-    data.qpos[3:7] = [np.cos(-alpha / 2), 0.0, np.sin(-alpha / 2), 0.0]
-    data.qvel[0] = va  # level flight along world +x
-    surfaces = np.array([[0.0, de, 0.0, 0.0]])
-    z0 = data.qpos[2]
-    for _ in range(3000):
-        rot = frames.quat_to_rotmat(data.qpos[None, 3:7])
-        w = aero_wrench(K, rot, data.qvel[None, :3].copy(), data.qvel[None, 3:6].copy(), surfaces)
-        w[0, :3] += thrust * rot[0, :, 0]
+    body = model.body(body_name).id
+    q = model.jnt_qposadr[model.body(body_name).jntadr[0]]
+    dof = model.jnt_dofadr[model.body(body_name).jntadr[0]]
+    pitch = trim["pitch"]
+    data.qpos[q + 3:q + 7] = [np.cos(-pitch / 2), 0.0, np.sin(-pitch / 2), 0.0]  # nose up: about FLU +y by -pitch
+    data.qvel[dof:dof + 3] = [va * np.cos(gamma), 0.0, va * np.sin(gamma)]
+    surfaces = np.array([[flap, trim["elevator"], 0.0, 0.0]])
+    p0 = data.qpos[q:q + 3].copy()
+    for _ in range(int(seconds / model.opt.timestep)):
+        rot = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
+        w = aero_wrench(k, rot, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
+        w[0, :3] += trim["thrust"] * rot[0, :, 0]
         data.xfrc_applied[body] = w[0]
         mujoco.mj_step(model, data)
-    rpy = frames.quat_to_euler_zyx(data.qpos[None, 3:7])[0]
-    assert abs(data.qpos[2] - z0) < 0.5
-    assert np.linalg.norm(data.qvel[:3]) == pytest.approx(va, abs=0.3)
-    assert abs(rpy[1] + alpha) < np.deg2rad(0.5) and abs(rpy[0]) < 1e-6 and abs(rpy[2]) < 1e-6
+    t = data.time
+    expected = p0 + t * va * np.array([np.cos(gamma), 0.0, np.sin(gamma)])
+    rpy = frames.quat_to_euler_zyx(data.qpos[None, q + 3:q + 7])[0]
+    assert np.linalg.norm(data.qpos[q:q + 3] - expected) < 0.5
+    assert np.linalg.norm(data.qvel[dof:dof + 3]) == pytest.approx(va, abs=0.3)
+    assert abs(rpy[1] + pitch) < np.deg2rad(0.5) and abs(rpy[0]) < 1e-6 and abs(rpy[2]) < 1e-6
+
+
+def test_the_a4_trims_on_p0s_approach_and_holds_it():
+    """P0's approach: 68 m/s on a 3.5 deg glide slope with flaps (25 deg) -> the JSBSim A-4
+    trims at about 8 deg angle of attack, elevator and throttle inside their limits, and
+    MuJoCo holds the glide path open loop for 3 s."""
+    with open(assets.path("a4", "params.toml"), "rb") as f:
+        a4 = tomllib.load(f)
+    k = FixedWingCoefficients.from_dict(a4["aero"])
+    gamma, flap = np.deg2rad(-3.5), np.deg2rad(25.0)
+    trim = trim_glide(k, a4["vehicle"]["mass_kg"], 68.0, gamma, flap, a4["vehicle"]["thrust_max_n"])
+    assert np.rad2deg(trim["alpha"]) == pytest.approx(8.0, abs=1.5)
+    lo, hi = a4["surfaces"]["elevator"]
+    assert lo < trim["elevator"] < hi and 0.05 < trim["throttle"] < 0.6
+    spec = mujoco.MjSpec.from_file(str(assets.path("a4", "model.xml")))
+    spec.option.timestep, spec.option.density, spec.option.viscosity = 0.001, 0.0, 0.0
+    _hold(spec.compile(), "a4", k, trim, 68.0, gamma, flap)
 
 
 def test_unknown_coefficients_are_named():

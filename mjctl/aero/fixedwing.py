@@ -4,15 +4,17 @@ Forces and moments of P0 Eqs. (5)-(6) / Beard & McLain (2nd ed., ch. 4; REFERENC
 aerospace body frame FRD, from the wind-relative airspeed V_a, angle of attack alpha and
 sideslip beta, the body rates (p, q, r) and the surfaces (flap, elevator, aileron, rudder):
 
-    L = qbar S (C_L0 + C_La alpha + C_Lq c q/(2 V_a) + C_Lde de + C_Ldf df)       lift
-    D = qbar S (C_D0 + C_Da alpha + C_Dq c q/(2 V_a) + C_Dde |de| + C_Ddf df)      drag
+    L = qbar S C_L,  C_L = C_L0 + C_La alpha + C_Lq c q/(2 V_a) + C_Lde de + C_Ldf df      lift
+    D = qbar S (C_D0 + C_Da alpha + C_Dq c q/(2 V_a) + C_Dde de + C_Ddf df + C_Dk C_L^2)  drag
     Y = qbar S (C_Y0 + C_Yb beta + C_Yp b p/(2 V_a) + C_Yr b r/(2 V_a) + C_Yda da + C_Ydr dr)
     l = qbar S b (C_l0 + C_lb beta + C_lp b p/(2 V_a) + C_lr b r/(2 V_a) + C_lda da + C_ldr dr)
     m = qbar S c (C_m0 + C_ma alpha + C_mq c q/(2 V_a) + C_mde de + C_mdf df)
     n = qbar S b (C_n0 + C_nb beta + C_np b p/(2 V_a) + C_nr b r/(2 V_a) + C_nda da + C_ndr dr)
     X_body = -D cos(alpha) + L sin(alpha),  Z_body = -D sin(alpha) - L cos(alpha)
 
-(linear in alpha: no stall model; the approach stays far below stall.)  MuJoCo's body frame
+(linear in alpha: no stall model; the approach stays far below stall.  P0's drag is linear;
+C_Dk adds the induced drag of data sets that have it, JSBSim's K CL^2, zero by default; the
+elevator drag term is signed as in P0 and Beard & McLain.)  MuJoCo's body frame
 is FLU, so at the boundary y and z flip: v_FRD = (u, -v, -w), omega_FRD = (p, -q, -r), and
 the FRD force and moment go back the same way.  Everything is per trial, (n, ...) arrays;
 zero airspeed gives zero force.
@@ -47,6 +49,7 @@ class FixedWingCoefficients:
     CDq: float = 0.0
     CDde: float = 0.0
     CDdf: float = 0.0
+    CDk: float = 0.0  # induced drag factor: C_D += C_Dk C_L^2
     CY0: float = 0.0
     CYb: float = 0.0
     CYp: float = 0.0
@@ -102,8 +105,9 @@ def body_forces_frd(k: FixedWingCoefficients, va, alpha, beta, omega_frd, surfac
     qbar_s = 0.5 * k.rho * va * va * k.S
     inv2v = np.where(va > 1e-6, 1.0 / (2.0 * np.maximum(va, 1e-6)), 0.0)
     cq, bp, br = k.c * q * inv2v, k.b * p * inv2v, k.b * r * inv2v
-    lift = qbar_s * (k.CL0 + k.CLa * alpha + k.CLq * cq + k.CLde * de + k.CLdf * df)
-    drag = qbar_s * (k.CD0 + k.CDa * alpha + k.CDq * cq + k.CDde * np.abs(de) + k.CDdf * df)
+    cl = k.CL0 + k.CLa * alpha + k.CLq * cq + k.CLde * de + k.CLdf * df
+    lift = qbar_s * cl
+    drag = qbar_s * (k.CD0 + k.CDa * alpha + k.CDq * cq + k.CDde * de + k.CDdf * df + k.CDk * cl * cl)
     side = qbar_s * (k.CY0 + k.CYb * beta + k.CYp * bp + k.CYr * br + k.CYda * da + k.CYdr * dr)
     ca, sa = np.cos(alpha), np.sin(alpha)
     force = np.stack([-drag * ca + lift * sa, side, -drag * sa - lift * ca], axis=1)
@@ -125,3 +129,32 @@ def aero_wrench(k: FixedWingCoefficients, rotmat: np.ndarray, vel_world: np.ndar
     wrench[:, :3] = frames.rotate(rotmat, force * FLU_FROM_FRD)
     wrench[:, 3:] = frames.rotate(rotmat, moment * FLU_FROM_FRD)
     return wrench
+
+
+def trim_glide(k: FixedWingCoefficients, mass_kg: float, airspeed: float, gamma_rad: float, flap_rad: float,
+               thrust_max_n: float, gravity: float = 9.81) -> dict[str, float]:
+    """Steady wings-level flight on a straight path of flight-path angle ``gamma_rad``
+    (negative: descending) at ``airspeed`` with the flaps at ``flap_rad``: the angle of attack,
+    elevator and throttle (thrust along body x, through the CoM) that zero the body forces and
+    the pitching moment.  Returns alpha, pitch (= alpha + gamma), elevator, throttle (0..1),
+    thrust (N); ValueError if no trim exists or it needs a throttle outside [0, 1].
+    """
+    import scipy.optimize
+
+    def residual(x):
+        alpha, de, thrust = x
+        f, m = body_forces_frd(k, np.array([airspeed]), np.array([alpha]), np.zeros(1), np.zeros((1, 3)),
+                               np.array([[flap_rad, de, 0.0, 0.0]]))
+        theta = alpha + gamma_rad
+        return [f[0, 0] + thrust - mass_kg * gravity * np.sin(theta), f[0, 2] + mass_kg * gravity * np.cos(theta),
+                m[0, 1]]
+
+    guess = [0.1, 0.0, 0.3 * thrust_max_n]
+    sol, _, ok, msg = scipy.optimize.fsolve(residual, guess, full_output=True, xtol=1e-12)
+    if ok != 1 or np.max(np.abs(residual(sol))) > 1e-6 * mass_kg * gravity:
+        raise ValueError(f"no trim at {airspeed} m/s, gamma {np.rad2deg(gamma_rad):.2f} deg: {msg}")
+    alpha, de, thrust = (float(v) for v in sol)
+    if not 0.0 <= thrust <= thrust_max_n:
+        raise ValueError(f"trim needs thrust {thrust:.0f} N outside [0, {thrust_max_n:.0f}] N")
+    return {"alpha": alpha, "pitch": alpha + gamma_rad, "elevator": de, "throttle": thrust / thrust_max_n,
+            "thrust": thrust}
