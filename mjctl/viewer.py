@@ -122,6 +122,15 @@ class Run:
     body_quat: np.ndarray  # (K, nbody, 4) wxyz, world
 
     @property
+    def vehicle(self) -> int:
+        """The body the camera follows and the flown path traces: the first free-joint body
+        (a ship on a slide joint, a wall, a deck are not it)."""
+        return vehicle_body(self.model)
+
+    def vehicle_pos(self, i: int | slice = slice(None)) -> np.ndarray:
+        return self.body_pos[i, self.vehicle]
+
+    @property
     def time(self) -> np.ndarray:
         return self.arrays["time"]
 
@@ -135,6 +144,14 @@ def _compile(xml: str, where: str) -> mujoco.MjModel:
         return mujoco.MjModel.from_xml_string(xml)
     except ValueError as exc:
         raise ViewerError(f"{where}: its embedded model does not compile ({str(exc).splitlines()[0]})") from None
+
+
+def vehicle_body(model: mujoco.MjModel) -> int:
+    """Id of the first body with a free joint (1 if there is none)."""
+    for j in range(model.njnt):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            return int(model.jnt_bodyid[j])
+    return 1
 
 
 def body_poses(model: mujoco.MjModel, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -371,7 +388,7 @@ class Viewer:
     def _add_paths(self, r: int, run: Run) -> None:
         scene = self.server.scene
         a = run.arrays
-        com = run.body_pos[:, 1]
+        com = run.vehicle_pos()
         if len(com) > 1:
             self._nodes.append(scene.add_line_segments(
                 f"/paths/r{r}/flown", np.stack([com[:-1], com[1:]], axis=1), run.color, thickness=0.003))
@@ -486,7 +503,7 @@ class Viewer:
                     self._drop(f"/overlay/r{r}/contacts", f"/overlay/r{r}/contact_forces")
                 dist = run.arrays.get("truth/disturbance")
                 if self.show_dist.value and visible and dist is not None:
-                    com = run.body_pos[i, 1]
+                    com = run.vehicle_pos(i)
                     tip = com + ACCEL_SCALE_S2 * dist[i, :3]
                     self._put(scene.add_arrows(f"/overlay/r{r}/disturbance", np.stack([com, tip])[None],
                                                (120, 40, 200), shaft_radius=0.002, head_radius=0.005,
@@ -498,7 +515,7 @@ class Viewer:
             for p in range(len(self.plots)):
                 self._move_markers(p, k)
             if self.follow.value:
-                com = self.runs[0].body_pos[self.runs[0].index_at(t), 1]
+                com = self.runs[0].vehicle_pos(self.runs[0].index_at(t))
                 for client in self.server.get_clients().values():
                     cam = client.camera
                     offset = np.asarray(cam.position) - np.asarray(cam.look_at)
@@ -521,7 +538,7 @@ class Viewer:
         if not (self.follow.value and self.runs):
             return
         run = self.runs[0]
-        com = run.body_pos[run.index_at(float(self.time[int(self.slider.value)])), 1]
+        com = run.vehicle_pos(run.index_at(float(self.time[int(self.slider.value)])))
         for client in self.server.get_clients().values():
             client.camera.look_at = com
             client.camera.position = com + FOLLOW_OFFSET_M
@@ -529,7 +546,7 @@ class Viewer:
 
     def _frame_camera(self) -> None:
         """Initial camera: the first run's flown path from the side, slightly above."""
-        pos = self.runs[0].body_pos[:, 1]
+        pos = self.runs[0].vehicle_pos()
         centre = 0.5 * (pos.min(axis=0) + pos.max(axis=0))
         span = max(float(np.ptp(pos, axis=0).max()), 0.5)
         eye = centre + np.array([0.2 * span, -1.3 * span, 0.4 * span])

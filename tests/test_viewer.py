@@ -205,3 +205,15 @@ def test_live_view_poses_the_model_and_a_study_folder_opens_with_its_picker(two_
         np.testing.assert_allclose(v.bodies[0][1].position, run.body_pos[run.index_at(float(v.time[700])), 1])
     finally:
         v.server.stop()
+
+
+def test_the_followed_vehicle_is_the_free_body_not_the_ship():
+    from mjctl import assets
+    from mjctl.arresting_gear import CarrierGeometry
+
+    spec = mujoco.MjSpec.from_file(str(assets.path("scenes", "carrier_landing.xml")))
+    CarrierGeometry().add_to_spec(spec)
+    model = spec.compile()
+    assert model.body(viewer.vehicle_body(model)).name == "a4"
+    sc = registry.entry("perch.case1").scenario(registry.config("perch.case1"))
+    assert sc.build_model().body(viewer.vehicle_body(sc.build_model())).name == "quadrotor"
