@@ -172,3 +172,39 @@ def rotmat_to_quat(r: np.ndarray) -> np.ndarray:
             q[sel] = np.stack(comps, axis=1)[sel]
     q *= np.where(q[:, :1] < 0, -1.0, 1.0)
     return q / np.sqrt((q * q).sum(axis=1, keepdims=True))
+
+
+NED_FROM_WORLD = np.array([1.0, -1.0, -1.0])  # world (x, y left, z up) -> (north = x, east = -y, down)
+
+
+def wind_axes_state(rotmat: np.ndarray, vel_world: np.ndarray, omega_flu: np.ndarray,
+                    wind_world: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """Aerospace flight state (n,) of bodies with FLU rotations ``rotmat`` (body to world),
+    world velocities and FLU body rates, in the local NED frame (north = world x):
+
+    V airspeed (m/s); alpha, beta (rad); gamma flight-path angle (climb positive), chi course
+    (from north toward east), mu bank about the air-relative velocity (right wing down positive);
+    p, q, r body rates in FRD (rad/s).  With ``wind_world`` the angles are air-relative.
+    """
+    air = vel_world if wind_world is None else vel_world - wind_world
+    v_ned = air * NED_FROM_WORLD
+    speed = np.sqrt((v_ned * v_ned).sum(axis=1))
+    safe = np.maximum(speed, 1e-9)
+    gamma = -np.arcsin(np.clip(v_ned[:, 2] / safe, -1.0, 1.0))
+    chi = np.arctan2(v_ned[:, 1], v_ned[:, 0])
+    # body FRD in NED: R_nb = T R T with T = diag(1, -1, -1)
+    r_nb = rotmat * NED_FROM_WORLD[None, :, None] * NED_FROM_WORLD[None, None, :]
+    v_body = rotate_t(r_nb, v_ned)
+    alpha = np.arctan2(v_body[:, 2], v_body[:, 0])
+    beta = np.arcsin(np.clip(v_body[:, 1] / safe, -1.0, 1.0))
+    # wind axes in NED: R_nw = R_nb C_bw, C_bw the wind-to-body rotation Ry(alpha) Rz(-beta)
+    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
+    c_bw = np.empty((rotmat.shape[0], 3, 3))
+    c_bw[:, 0, 0], c_bw[:, 0, 1], c_bw[:, 0, 2] = ca * cb, -ca * sb, -sa
+    c_bw[:, 1, 0], c_bw[:, 1, 1], c_bw[:, 1, 2] = sb, cb, 0.0
+    c_bw[:, 2, 0], c_bw[:, 2, 1], c_bw[:, 2, 2] = sa * cb, -sa * sb, ca
+    r_nw = mat_mat(r_nb, c_bw)
+    mu = np.arctan2(r_nw[:, 2, 1], r_nw[:, 2, 2])
+    rates = omega_flu * NED_FROM_WORLD
+    return {"V": speed, "alpha": alpha, "beta": beta, "gamma": gamma, "chi": chi, "mu": mu,
+            "p": rates[:, 0], "q": rates[:, 1], "r": rates[:, 2]}

@@ -1,5 +1,6 @@
 import mujoco
 import numpy as np
+import pytest
 
 from mjctl import frames
 
@@ -69,3 +70,23 @@ def test_quaternion_product_and_euler_quat_agree_with_matrices(rng):
     q = frames.euler_zyx_to_quat(rpy)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     np.testing.assert_allclose(frames.quat_to_rotmat(q), frames.euler_zyx_to_rotmat(rpy), atol=1e-12)
+
+
+def test_wind_axes_state_of_known_flights():
+    """Level flight north at 50 m/s pitched up 5 deg: alpha 5, gamma 0; a 3-deg descent on a
+    course 30 deg east of north, wings level, no sideslip; a 20-deg coordinated bank."""
+    def body(yaw_east, pitch_up, roll_right):
+        # FLU attitude: yaw toward east = negative about world z, nose up = negative about y,
+        # right wing down = positive about x (FLU x forward)
+        return frames.euler_zyx_to_rotmat(np.array([[roll_right, -pitch_up, -yaw_east]]))
+
+    s = frames.wind_axes_state(body(0.0, np.deg2rad(5), 0.0), np.array([[50.0, 0, 0]]), np.zeros((1, 3)))
+    assert np.rad2deg(s["alpha"][0]) == pytest.approx(5.0) and abs(s["gamma"][0]) < 1e-12 and abs(s["beta"][0]) < 1e-12
+    chi, gam = np.deg2rad(30), np.deg2rad(-3)
+    vel = 60 * np.array([[np.cos(gam) * np.cos(chi), -np.cos(gam) * np.sin(chi), np.sin(gam)]])  # east = -y
+    s = frames.wind_axes_state(body(chi, gam, 0.0), vel, np.zeros((1, 3)))
+    assert s["chi"][0] == pytest.approx(chi) and s["gamma"][0] == pytest.approx(gam)
+    assert abs(s["alpha"][0]) < 1e-9 and abs(s["beta"][0]) < 1e-9 and abs(s["mu"][0]) < 1e-9
+    s = frames.wind_axes_state(body(0.0, 0.0, np.deg2rad(20)), np.array([[50.0, 0, 0]]), np.array([[0.1, 0.2, 0.3]]))
+    assert s["mu"][0] == pytest.approx(np.deg2rad(20))
+    np.testing.assert_allclose([s["p"][0], s["q"][0], s["r"][0]], [0.1, -0.2, -0.3])
