@@ -127,3 +127,17 @@ def test_bad_block_parameters_are_errors():
         PredefinedTimeDisturbanceObserver(0.0)
     with pytest.raises(ValueError, match="forgetting"):
         FFRLSPredictor(forgetting=1.5)
+
+
+def test_floor_caps_the_gain_near_zero_and_the_rate_limit_shapes_the_reference():
+    """With a floor the field is linear inside it (a boundary layer); without, its gain grows
+    without bound as e -> 0.  The reference model's rate never exceeds its limit."""
+    small = np.array([[1e-4], [1e-3]])
+    exact = pt_field(small, 3.0, RHO)[:, 0] / small[:, 0]
+    floored = pt_field(small, 3.0, RHO, floor=0.01)[:, 0] / small[:, 0]
+    assert exact[0] > exact[1] and floored[0] == pytest.approx(floored[1], rel=1e-3)
+    np.testing.assert_allclose(pt_field(np.array([[0.5]]), 3.0, RHO, floor=0.01), pt_field(np.array([[0.5]]), 3.0, RHO))
+    rm = PredefinedTimeReferenceModel(3.0, RHO, dt=0.01, rate_limit=0.2)
+    rm.reset(np.zeros((1, 1)))
+    rates = [rm(np.ones((1, 1)))[1][0, 0] for _ in range(200)]
+    assert max(np.abs(rates)) <= 0.2 + 1e-12 and rm.x[0, 0] == pytest.approx(1.0, abs=1e-3)

@@ -31,10 +31,15 @@ def _check(rho: float, period: float, name: str) -> None:
         raise ValueError(f"{name}: predefined time must be > 0 s, got {period}")
 
 
-def pt_field(e: np.ndarray, period: float, rho: float, c: float = 1.0) -> np.ndarray:
-    """phi(e) (n, k) of the module doc: e' = -phi(e) settles before ``period`` seconds."""
+def pt_field(e: np.ndarray, period: float, rho: float, c: float = 1.0, floor: float = 0.0) -> np.ndarray:
+    """phi(e) (n, k) of the module doc: e' = -phi(e) settles before ``period`` seconds.
+
+    ``floor`` > 0 caps the gain of the V^(-rho/2) term at its value for |e| = floor: a boundary
+    layer, like sat() for sign(), that keeps a sampled loop with actuator lag and rate limits
+    from chattering; the error then settles into |e| ~ floor within the predefined time and
+    converges exponentially inside it (default 0: the exact field)."""
     v = 0.5 * (e * e).sum(axis=1, keepdims=True)
-    safe = np.maximum(v, 1e-300)
+    safe = np.maximum(v, max(0.5 * floor * floor, 1e-300))
     gain = (2.0 + np.where(v > 0, safe ** (-0.5 * rho), 0.0) + c * safe ** (0.5 * rho)) / (rho * period)
     return gain * e
 
@@ -52,9 +57,12 @@ class PredefinedTimeReferenceModel:
     ``period`` and handing out x_r and its derivative without differentiating x_d.
     """
 
-    def __init__(self, period: float, rho: float = 0.4, k_r: float = 0.0, eps: float = 0.01, dt: float = 0.01):
+    def __init__(self, period: float, rho: float = 0.4, k_r: float = 0.0, eps: float = 0.01, dt: float = 0.01,
+                 floor: float = 0.0, rate_limit: float | np.ndarray = np.inf):
         _check(rho, period, "reference model")
         self.period, self.rho, self.k_r, self.eps, self.dt = float(period), float(rho), float(k_r), float(eps), float(dt)
+        self.floor = float(floor)
+        self.rate_limit = np.asarray(rate_limit, float)  # |x_r'| cap: command shaping (default none)
         self.x = self.rate = None
 
     def reset(self, x0: np.ndarray) -> None:
@@ -64,7 +72,8 @@ class PredefinedTimeReferenceModel:
     def __call__(self, x_d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(x_r, x_r') after one period with the command ``x_d``."""
         e = x_d - self.x
-        self.rate = pt_field(e, self.period, self.rho) + self.k_r * np.tanh(e / self.eps)
+        self.rate = pt_field(e, self.period, self.rho, floor=self.floor) + self.k_r * np.tanh(e / self.eps)
+        self.rate = np.minimum(np.maximum(self.rate, -self.rate_limit), self.rate_limit)
         self.x = self.x + self.dt * self.rate
         return self.x, self.rate
 
@@ -107,10 +116,11 @@ class PredefinedTimeSlidingMode:
     """
 
     def __init__(self, period_c: float, period_s: float, rho: float = 0.4, k: float | np.ndarray = 1.0,
-                 dt: float = 0.01):
+                 dt: float = 0.01, floor: float = 0.0):
         _check(rho, period_c, "sliding mode (T_c)")
         _check(rho, period_s, "sliding mode (T_s)")
         self.tc, self.ts, self.rho, self.dt = float(period_c), float(period_s), float(rho), float(dt)
+        self.floor = float(floor)
         self.k = np.asarray(k, float)
         if np.any(self.k <= 0):
             raise ValueError(f"sliding mode: k must be > 0, got {self.k.tolist()}")
@@ -124,8 +134,8 @@ class PredefinedTimeSlidingMode:
 
     def __call__(self, e: np.ndarray, xd_rate: np.ndarray, f: np.ndarray, g: np.ndarray,
                  d_hat: np.ndarray) -> np.ndarray:
-        theta = pt_field(e, self.tc, self.rho)
+        theta = pt_field(e, self.tc, self.rho, floor=self.floor)
         self.s = e + self.theta_i
-        u = (xd_rate - f - d_hat + theta + pt_field(self.s, self.ts, self.rho) + self.k * self.s) / g
+        u = (xd_rate - f - d_hat + theta + pt_field(self.s, self.ts, self.rho, floor=self.floor) + self.k * self.s) / g
         self.theta_i = self.theta_i + self.dt * theta
         return u
