@@ -139,5 +139,5 @@ def test_floor_caps_the_gain_near_zero_and_the_rate_limit_shapes_the_reference()
     np.testing.assert_allclose(pt_field(np.array([[0.5]]), 3.0, RHO, floor=0.01), pt_field(np.array([[0.5]]), 3.0, RHO))
     rm = PredefinedTimeReferenceModel(3.0, RHO, dt=0.01, rate_limit=0.2)
     rm.reset(np.zeros((1, 1)))
-    rates = [rm(np.ones((1, 1)))[1][0, 0] for _ in range(200)]
+    rates = [rm(np.ones((1, 1)))[1][0, 0] for _ in range(800)]  # 1 at 0.2 /s: 5 s, then settles
     assert max(np.abs(rates)) <= 0.2 + 1e-12 and rm.x[0, 0] == pytest.approx(1.0, abs=1e-3)
