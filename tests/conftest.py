@@ -1,7 +1,13 @@
 """Shared fixtures: short perching episodes keep the suite quick."""
 
-import numpy as np
-import pytest
+import os
+
+# before any test module imports mujoco: its GL backend is chosen at its first import (mjctl
+# sets the same default, but a test that imports mujoco first would otherwise get GLFW)
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 # a 3 s perching episode: staging 1 s, approach 1 s, perching 1 s (for equality tests)
 SHORT = ["perch.staging_end_s=1.0", "perch.approach_end_s=2.0", "perch.duration_s=3.0",
