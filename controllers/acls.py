@@ -1,11 +1,15 @@
 """P0's automatic carrier landing system (Sec. 4): a five-loop cascade on one sliding-mode law.
 
-STATUS (work in progress, not registered as a controller): the nominal inversion is exact (the
-trimmed A-4 holds its glide path, tests/test_acls.py), but from P0's initial errors the lateral
-guidance loop diverges with P0's predefined times: a predefined-time field's gain never falls
-below 4 / (rho T) per term (1.7 /s for T = 12 s with its two terms), too fast for a heading loop
-limited to 30 deg of bank.  ``scripts/acls_harness.py`` reproduces it.  Next: slower outer
-loops (a documented retuning), or the fields only on the surface term.
+STATUS (work in progress, not registered as a controller yet): with P0's predefined times the
+cascade is unstable on the A-4 with P0's servo limits: a predefined-time field's gain never
+falls below 4 / (rho T) per term (1.7 /s for the 12 s guidance loop with its two terms), and
+the loops' bandwidths end up within a factor of 2 of each other, too close for a four-level
+cascade with a 30 deg bank limit and 40 deg/s surface rates (``scripts/acls_harness.py
+--time-scale 1``).  Every predefined time is therefore P0's times ``P0_TIME_SCALE`` = 5
+(4 diverges, 5 and 6 converge; `--time-scale` reproduces), a documented deviation: from P0's
+Experiment 1 errors (3 m, 3 m, 3 m/s, 1 deg, 1 deg) all states converge well inside the scaled
+bounds (tests/test_acls.py), but P0's claim of convergence within 10-12 s (position) and 5 s
+(V, alpha, beta) is not reproduced here.
 
     guidance      (y, h) path errors      -> course and flight-path commands (chi_d, gamma_d)
     heading       chi                     -> bank command mu_d
@@ -27,7 +31,8 @@ flight-dynamics text), closed by one law per variant:
 
 Commands between loops go through predefined-time reference models (T_r = 3 s, P0 Sec. 5.1),
 which also give their derivatives.  Predefined times (P0 Sec. 5.1): guidance y 12 s, h 10 s;
-heading 8 s; attitude 6 s; flight path 6 s, body rates 4 s; APCS 8 s; observers 3 s.  The
+heading 8 s; attitude 6 s; flight path 6 s, body rates 4 s; APCS 8 s; observers and reference
+models 3 s; the loops use them times P0_TIME_SCALE (STATUS above).  The
 angle of attack is held at its reference (the approach AoA), sideslip at zero; the flap moves
 the flight path directly (DLC), so the attitude stays nearly constant.
 
@@ -52,7 +57,9 @@ from .blocks import (
 from .blocks.signals import sig
 
 RHO = 0.4
-TIMES = {"y": 12.0, "h": 10.0, "chi": 8.0, "attitude": 6.0, "gamma": 6.0, "rates": 4.0, "V": 8.0}
+P0_TIMES = {"y": 12.0, "h": 10.0, "chi": 8.0, "attitude": 6.0, "gamma": 6.0, "rates": 4.0, "V": 8.0}  # P0 Sec. 5.1
+P0_TIME_SCALE = 5.0  # see STATUS in the module doc
+TIMES = {key: P0_TIME_SCALE * v for key, v in P0_TIMES.items()}
 T_REF = T_OBS = 3.0
 FTC_POWER = 0.6
 G = 9.81
@@ -134,7 +141,7 @@ class ACLSCascade:
     """P0's ACLS for n aircraft (module doc); ``params`` is the aircraft's params.toml."""
 
     def __init__(self, name: str, params: dict, dt: float, law: str = "ptc", dob: bool = False,
-                 predictor: bool = False):
+                 predictor: bool = False, times: dict[str, float] | None = None):
         if law not in ("ptc", "ftc"):
             raise ValueError(f"ACLS law must be 'ptc' or 'ftc', got {law!r}")
         self.name, self.dt = name, float(dt)
@@ -148,7 +155,8 @@ class ACLSCascade:
         s = params["surfaces"]
         self.lo = np.array([s["flap"][0], s["elevator"][0], s["aileron"][0], s["rudder"][0], 0.0])
         self.hi = np.array([s["flap"][1], s["elevator"][1], s["aileron"][1], s["rudder"][1], 1.0])
-        mk = lambda key, k: _Loop(TIMES[key], k, self.dt, law, dob, predictor, floor=FLOORS[key])  # noqa: E731
+        self.times = {**TIMES, **(times or {})}
+        mk = lambda key, k: _Loop(self.times[key], k, self.dt, law, dob, predictor, floor=FLOORS[key])  # noqa: E731
         self.loops = {"chi": mk("chi", 1), "att": mk("attitude", 3), "gamma": mk("gamma", 1), "rates": mk("rates", 3),
                       "V": mk("V", 1)}
         self.guid_h = mk("h", 1)

@@ -34,6 +34,8 @@ def main() -> None:
     ap.add_argument("--dob", action="store_true")
     ap.add_argument("--predictor", action="store_true")
     ap.add_argument("--p0-engine", action="store_true")
+    ap.add_argument("--time-scale", type=float, default=5.0, help="multiply P0's predefined times (default 5)")
+    ap.add_argument("--times", default="", help="per-loop predefined times, e.g. y=60,h=50,chi=24 (s)")
     args = ap.parse_args()
 
     with open(assets.path("a4", "params.toml"), "rb") as f:
@@ -62,7 +64,11 @@ def main() -> None:
     throttle0 = trim["throttle"] / engine.dc_gain
     engine.reset(1, steady_input=throttle0)
     cmd = np.array([[FLAP, trim["elevator"], 0.0, 0.0, throttle0]])
-    ctrl = ACLSCascade(args.law, a4, DT_CTRL, law=args.law, dob=args.dob, predictor=args.predictor)
+    from mjctl.controllers.acls import P0_TIMES
+
+    times = {key: v * args.time_scale for key, v in P0_TIMES.items()}
+    times.update({key: float(v) for key, v in (kv.split("=") for kv in args.times.split(",") if kv)})
+    ctrl = ACLSCascade(args.law, a4, DT_CTRL, law=args.law, dob=args.dob, predictor=args.predictor, times=times)
     ctrl.reset(1, commands=cmd)
     servos = ServoBank(p0_servos(), DT_PHYS)
     servos.reset(1, initial=cmd[:, :4])
