@@ -88,3 +88,106 @@ def test_a_trimmed_a4_lands_on_the_moving_deck_and_is_arrested():
     expected = geometry.runout_m * pull / (pull - trim["thrust"])
     assert hook_s - geometry.wires_m[gear.engaged[0]] == pytest.approx(expected, rel=0.1)
     assert abs(data.qvel[ship_dof] - SHIP_SPEED) < 0.01  # the ship did not notice
+
+
+def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
+    """Closed loop (no wind): 10 s out on the glide slope to the moving DTP with P0's
+    Experiment 2 initial errors (1 m high, 1 m to the side), established on the course that
+    follows the drifting path, the ptc cascade flies the A-4 onto the sailing, angled deck
+    (measured here: touchdown 8 m past the DTP, 0.2 m off the centreline, wire 3); the hook
+    catches a wire and the aircraft is stopped on deck.  Started on the path's heading instead
+    (a 1.3 deg course error) the lateral loop still oscillates (0.6 -> 7 m): a known weakness."""
+    from mjctl.actuators import ServoBank, p0_servos
+    from mjctl.controllers.acls import ACLSCascade
+
+    with open(assets.path("a4", "params.toml"), "rb") as f:
+        a4 = tomllib.load(f)
+    k = FixedWingCoefficients.from_dict(a4["aero"])
+    mass, t_max = a4["vehicle"]["mass_kg"], a4["vehicle"]["thrust_max_n"]
+    flap = np.deg2rad(15.0)
+    geometry = CarrierGeometry()
+    spec = mujoco.MjSpec.from_file(str(assets.path("scenes", "carrier_landing.xml")))
+    geometry.add_to_spec(spec)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    body, hook = model.body("a4").id, model.site("hook").id
+    q, dof = model.jnt_qposadr[model.body("a4").jntadr[0]], model.jnt_dofadr[model.body("a4").jntadr[0]]
+    ship_q, ship_dof = model.jnt_qposadr[model.joint("ship_surge").id], model.jnt_dofadr[model.joint("ship_surge").id]
+    data.qvel[ship_dof] = SHIP_SPEED
+
+    # the desired slope path, fixed to the ship: through the DTP along the landing axis, 3.5 deg
+    heading = np.deg2rad(geometry.deck_angle_deg)
+    axis, right = geometry.axis, np.array([np.sin(heading), -np.cos(heading), 0.0])
+    hook_body = np.asarray(a4["hook"]["position_body_m"])
+    slope = np.tan(np.deg2rad(3.5))
+    closing = AIRSPEED * np.cos(np.deg2rad(3.0)) - SHIP_SPEED * axis[0]  # along-axis speed relative to the deck
+    trim = trim_glide(k, mass, AIRSPEED, -np.arcsin(closing * slope / AIRSPEED), flap, t_max)
+
+    def path(p_world, t):
+        """(distance to the DTP along the axis, cross-track right, height above the path's deck point)."""
+        tdp = geometry.point(geometry.touchdown_m) + np.array([SHIP_SPEED * t, 0.0, 0.0])
+        rel = p_world - tdp
+        return -(rel @ axis), rel @ right, rel[2]
+
+    # start 10 s out, 1 m high and 1 m right of the path (P0 Experiment 2's initial errors)
+    t_out = 10.0
+    # on the course that follows the path as it drifts with the ship (a crab of ~1.3 deg right)
+    crab = np.arcsin(SHIP_SPEED * right[0] / AIRSPEED)
+    course = heading - crab
+    axis_c = np.array([np.cos(course), np.sin(course), 0.0])
+    yaw = [np.cos(course / 2), 0, 0, np.sin(course / 2)]
+    pitch = [np.cos(-trim["pitch"] / 2), 0, np.sin(-trim["pitch"] / 2), 0]
+    quat = frames.quat_mul(np.array([yaw]), np.array([pitch]))[0]
+    rot = frames.quat_to_rotmat(quat[None])[0]
+    dist0 = closing * t_out
+    hook0 = geometry.point(geometry.touchdown_m - dist0) + np.array([0, 0, dist0 * slope + 1.0]) + 1.0 * right
+    data.qpos[q:q + 3] = hook0 - rot @ hook_body
+    data.qpos[q + 3:q + 7] = quat
+    gamma0 = -np.arcsin(closing * slope / AIRSPEED)
+    data.qvel[dof:dof + 3] = AIRSPEED * np.array([np.cos(gamma0) * axis_c[0], np.cos(gamma0) * axis_c[1], np.sin(gamma0)])
+
+    trim_cmd = np.array([[flap, trim["elevator"], 0.0, 0.0, trim["throttle"]]])
+    ctrl = ACLSCascade("ptc", a4, 0.01)
+    ctrl.reset(1, commands=trim_cmd)
+    servos = ServoBank(p0_servos(), 0.001)
+    servos.reset(1, initial=trim_cmd[:, :4])
+    gear = ArrestingGear(geometry, mass)
+    gear.reset(1)
+    wheels = {model.geom(n).id for n in ("nose_gear", "left_main", "right_main")}
+    deck = model.geom("flight_deck").id
+    cmd, vel6, touchdown = trim_cmd, np.zeros(6), None
+    for step in range(int((t_out + 6.0) / 0.001)):
+        t = step * 0.001
+        mujoco.mj_forward(model, data)
+        r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
+        on_deck = any({c.geom1, c.geom2} & wheels and deck in (c.geom1, c.geom2) for c in data.contact[:data.ncon])
+        if on_deck and touchdown is None:
+            touchdown = path(data.site_xpos[hook].copy(), t)
+        if step % 10 == 0 and touchdown is None:
+            st = frames.wind_axes_state(r, data.qvel[None, dof:dof + 3], data.qvel[None, dof + 3:dof + 6])
+            # guide the CoM (a hook 5 m behind it would swing sideways with every yaw): the
+            # point that carries the hook at the trim attitude
+            dist, cross, height = path(data.qpos[q:q + 3] + rot @ hook_body, t)
+            obs = {**st, "altitude": np.array([height]), "cross_track": np.array([cross])}
+            ref = {"h": np.array([dist * slope]), "h_rate": np.array([-closing * slope]),
+                   "cross_rate": np.array([SHIP_SPEED * right[0]]), "chi_path": np.array([-heading]),
+                   "V": np.array([AIRSPEED]), "alpha": np.array([trim["alpha"]])}
+            cmd = ctrl(t, obs, ref)
+        elif touchdown is not None:
+            cmd = np.array([[0.0, 0.0, 0.0, 0.0, 0.0]])  # on deck: surfaces neutral, idle
+        surfaces = servos.step(cmd[:, :4])
+        w = aero_wrench(k, r, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
+        w[0, :3] += t_max * cmd[0, 4] * r[0, :, 0]
+        data.xfrc_applied[body] = w[0]
+        ship = np.array([data.qpos[ship_q], 0.0, 0.0])
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, hook, vel6, 0)
+        rel = vel6[3:] - np.array([data.qvel[ship_dof], 0.0, 0.0])
+        f = gear((data.site_xpos[hook] - ship)[None], rel[None], np.array([on_deck]))[0]
+        data.qfrc_applied[:] = 0.0
+        mujoco.mj_applyFT(model, data, f, np.zeros(3), data.site_xpos[hook], body, data.qfrc_applied)
+        mujoco.mj_step(model, data)
+    assert touchdown is not None, "never touched down"
+    dist, cross, _ = touchdown
+    assert gear.engaged[0] >= 0 and abs(cross) < 1.0 and abs(dist) < 15.0
+    v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[ship_dof], 0, 0])
+    assert abs(v_rel @ axis) < 1.0
