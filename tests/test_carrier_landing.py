@@ -7,6 +7,7 @@ arresting gear of mjctl.arresting_gear.  No controller: the approach starts 5 s 
 """
 
 import tomllib
+from types import SimpleNamespace
 
 import mujoco
 import numpy as np
@@ -20,23 +21,54 @@ SHIP_SPEED = 10.0
 AIRSPEED, GAMMA, FLAP = 68.0, np.deg2rad(-3.5), np.deg2rad(25.0)
 
 
-def test_a_trimmed_a4_lands_on_the_moving_deck_and_is_arrested():
+def _scene():
+    """The carrier_landing scene at t = 0: the ship sailing, the A-4's ids, its data set."""
     with open(assets.path("a4", "params.toml"), "rb") as f:
         a4 = tomllib.load(f)
-    k = FixedWingCoefficients.from_dict(a4["aero"])
-    mass = a4["vehicle"]["mass_kg"]
-    trim = trim_glide(k, mass, AIRSPEED, GAMMA, FLAP, a4["vehicle"]["thrust_max_n"])
     geometry = CarrierGeometry()
     spec = mujoco.MjSpec.from_file(str(assets.path("scenes", "carrier_landing.xml")))
     geometry.add_to_spec(spec)
     model = spec.compile()
     data = mujoco.MjData(model)
-    body, hook = model.body("a4").id, model.site("hook").id
-    q, dof = model.jnt_qposadr[model.body("a4").jntadr[0]], model.jnt_dofadr[model.body("a4").jntadr[0]]
-    ship_q = model.jnt_qposadr[model.joint("ship_surge").id]
-    ship_dof = model.jnt_dofadr[model.joint("ship_surge").id]
-    data.qvel[ship_dof] = SHIP_SPEED
+    jnt = model.body("a4").jntadr[0]
+    sc = SimpleNamespace(a4=a4, k=FixedWingCoefficients.from_dict(a4["aero"]), geometry=geometry, model=model,
+                         data=data, body=model.body("a4").id, hook=model.site("hook").id,
+                         q=model.jnt_qposadr[jnt], dof=model.jnt_dofadr[jnt],
+                         ship_q=model.jnt_qposadr[model.joint("ship_surge").id],
+                         ship_dof=model.jnt_dofadr[model.joint("ship_surge").id],
+                         wheels={model.geom(n).id for n in ("nose_gear", "left_main", "right_main")},
+                         deck=model.geom("flight_deck").id, gear=ArrestingGear(geometry, a4["vehicle"]["mass_kg"]))
+    data.qvel[sc.ship_dof] = SHIP_SPEED
+    sc.gear.reset(1)
+    return sc
 
+
+def _step(sc, surfaces: np.ndarray, thrust: float) -> tuple[bool, np.ndarray]:
+    """One physics step: aero and thrust at the CoM, the arresting gear at the hook.  Returns
+    whether a wheel is on the deck and the hook's world position (before the step)."""
+    model, data, q, dof = sc.model, sc.data, sc.q, sc.dof
+    mujoco.mj_forward(model, data)
+    r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
+    w = aero_wrench(sc.k, r, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
+    w[0, :3] += thrust * r[0, :, 0]
+    data.xfrc_applied[sc.body] = w[0]
+    on_deck = any({c.geom1, c.geom2} & sc.wheels and sc.deck in (c.geom1, c.geom2) for c in data.contact[:data.ncon])
+    hook = data.site_xpos[sc.hook].copy()
+    vel6 = np.zeros(6)
+    mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, sc.hook, vel6, 0)
+    ship = np.array([data.qpos[sc.ship_q], 0.0, 0.0])
+    rel = vel6[3:] - np.array([data.qvel[sc.ship_dof], 0.0, 0.0])
+    f = sc.gear((hook - ship)[None], rel[None], np.array([on_deck]))[0]
+    data.qfrc_applied[:] = 0.0
+    mujoco.mj_applyFT(model, data, f, np.zeros(3), hook, sc.body, data.qfrc_applied)
+    mujoco.mj_step(model, data)
+    return on_deck, hook
+
+
+def test_a_trimmed_a4_lands_on_the_moving_deck_and_is_arrested():
+    sc = _scene()
+    geometry, data, q, dof, a4 = sc.geometry, sc.data, sc.q, sc.dof, sc.a4
+    trim = trim_glide(sc.k, a4["vehicle"]["mass_kg"], AIRSPEED, GAMMA, FLAP, a4["vehicle"]["thrust_max_n"])
     # fly along the landing axis (world heading = deck angle), the hook reaching the deck 70 m
     # down the axis after 5 s, as the ship sails on: place the aircraft backward from there
     heading = np.deg2rad(geometry.deck_angle_deg)
@@ -51,43 +83,27 @@ def test_a_trimmed_a4_lands_on_the_moving_deck_and_is_arrested():
     data.qpos[q + 3:q + 7] = quat
     data.qvel[dof:dof + 3] = v_air
 
-    gear = ArrestingGear(geometry, mass)
-    gear.reset(1)
     surfaces = np.array([[FLAP, trim["elevator"], 0.0, 0.0]])
-    wheels = {model.geom(n).id for n in ("nose_gear", "left_main", "right_main")}
-    deck = model.geom("flight_deck").id
-    vel6 = np.zeros(6)
     touched = False
-    for _ in range(int(10.0 / model.opt.timestep)):
-        mujoco.mj_forward(model, data)
-        r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
-        w = aero_wrench(k, r, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
-        w[0, :3] += trim["thrust"] * r[0, :, 0]
-        data.xfrc_applied[body] = w[0]
-        ship = np.array([data.qpos[ship_q], 0.0, 0.0])
-        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, hook, vel6, 0)
-        rel = vel6[3:] - np.array([data.qvel[ship_dof], 0.0, 0.0])
-        on_deck = any({c.geom1, c.geom2} & wheels and deck in (c.geom1, c.geom2) for c in data.contact[:data.ncon])
+    for _ in range(int(10.0 / sc.model.opt.timestep)):
+        on_deck, hook = _step(sc, surfaces, trim["thrust"])
         touched |= on_deck
-        f = gear((data.site_xpos[hook] - ship)[None], rel[None], np.array([on_deck]))[0]
-        data.qfrc_applied[:] = 0.0
-        mujoco.mj_applyFT(model, data, f, np.zeros(3), data.site_xpos[hook], body, data.qfrc_applied)
-        mujoco.mj_step(model, data)
 
-    ship = np.array([data.qpos[ship_q], 0.0, 0.0])
+    gear = sc.gear
+    ship = np.array([data.qpos[sc.ship_q], 0.0, 0.0])
     s, lat, h = geometry.to_deck((data.qpos[q:q + 3] - ship)[None])[0]
-    v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[ship_dof], 0, 0])
+    v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[sc.ship_dof], 0, 0])
     assert touched and gear.engaged[0] in (1, 2), gear.engaged  # wire 2 or 3, around the DTP
     # stopped along the landing axis on the deck, which sails on; across it the aircraft still
     # slides at ~1 m/s: sphere wheels have no cornering stiffness (a known limit of the gear model)
     assert abs(v_rel @ geometry.axis) < 0.5 and abs(v_rel[2]) < 0.1
     assert 0.9 < h < 2.5 and abs(lat) < geometry.wire_half_span_m  # on its wheels, on the landing area
     # the hook ran out the gear's runout, lengthened by the trim thrust still pushing
-    hook_s = geometry.to_deck((data.site_xpos[hook] - ship)[None])[0, 0]
+    hook_s = geometry.to_deck((hook - ship)[None])[0, 0]
     pull = gear.pull[0]
     expected = geometry.runout_m * pull / (pull - trim["thrust"])
     assert hook_s - geometry.wires_m[gear.engaged[0]] == pytest.approx(expected, rel=0.1)
-    assert abs(data.qvel[ship_dof] - SHIP_SPEED) < 0.01  # the ship did not notice
+    assert abs(data.qvel[sc.ship_dof] - SHIP_SPEED) < 0.01  # the ship did not notice
 
 
 def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
@@ -100,20 +116,10 @@ def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
     from mjctl.actuators import ServoBank, p0_servos
     from mjctl.controllers.acls import ACLSCascade
 
-    with open(assets.path("a4", "params.toml"), "rb") as f:
-        a4 = tomllib.load(f)
-    k = FixedWingCoefficients.from_dict(a4["aero"])
+    sc = _scene()
+    geometry, data, q, dof, a4 = sc.geometry, sc.data, sc.q, sc.dof, sc.a4
     mass, t_max = a4["vehicle"]["mass_kg"], a4["vehicle"]["thrust_max_n"]
     flap = np.deg2rad(15.0)
-    geometry = CarrierGeometry()
-    spec = mujoco.MjSpec.from_file(str(assets.path("scenes", "carrier_landing.xml")))
-    geometry.add_to_spec(spec)
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    body, hook = model.body("a4").id, model.site("hook").id
-    q, dof = model.jnt_qposadr[model.body("a4").jntadr[0]], model.jnt_dofadr[model.body("a4").jntadr[0]]
-    ship_q, ship_dof = model.jnt_qposadr[model.joint("ship_surge").id], model.jnt_dofadr[model.joint("ship_surge").id]
-    data.qvel[ship_dof] = SHIP_SPEED
 
     # the desired slope path, fixed to the ship: through the DTP along the landing axis, 3.5 deg
     heading = np.deg2rad(geometry.deck_angle_deg)
@@ -121,7 +127,7 @@ def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
     hook_body = np.asarray(a4["hook"]["position_body_m"])
     slope = np.tan(np.deg2rad(3.5))
     closing = AIRSPEED * np.cos(np.deg2rad(3.0)) - SHIP_SPEED * axis[0]  # along-axis speed relative to the deck
-    trim = trim_glide(k, mass, AIRSPEED, -np.arcsin(closing * slope / AIRSPEED), flap, t_max)
+    trim = trim_glide(sc.k, mass, AIRSPEED, -np.arcsin(closing * slope / AIRSPEED), flap, t_max)
 
     def path(p_world, t):
         """(distance to the DTP along the axis, cross-track right, height above the path's deck point)."""
@@ -151,19 +157,11 @@ def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
     ctrl.reset(1, commands=trim_cmd)
     servos = ServoBank(p0_servos(), 0.001)
     servos.reset(1, initial=trim_cmd[:, :4])
-    gear = ArrestingGear(geometry, mass)
-    gear.reset(1)
-    wheels = {model.geom(n).id for n in ("nose_gear", "left_main", "right_main")}
-    deck = model.geom("flight_deck").id
-    cmd, vel6, touchdown = trim_cmd, np.zeros(6), None
+    cmd, touchdown = trim_cmd, None
     for step in range(int((t_out + 6.0) / 0.001)):
         t = step * 0.001
-        mujoco.mj_forward(model, data)
-        r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
-        on_deck = any({c.geom1, c.geom2} & wheels and deck in (c.geom1, c.geom2) for c in data.contact[:data.ncon])
-        if on_deck and touchdown is None:
-            touchdown = path(data.site_xpos[hook].copy(), t)
         if step % 10 == 0 and touchdown is None:
+            r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
             st = frames.wind_axes_state(r, data.qvel[None, dof:dof + 3], data.qvel[None, dof + 3:dof + 6])
             # guide the CoM (a hook 5 m behind it would swing sideways with every yaw): the
             # point that carries the hook at the trim attitude
@@ -175,19 +173,12 @@ def test_the_acls_cascade_lands_the_a4_on_the_moving_deck():
             cmd = ctrl(t, obs, ref)
         elif touchdown is not None:
             cmd = np.array([[0.0, 0.0, 0.0, 0.0, 0.0]])  # on deck: surfaces neutral, idle
-        surfaces = servos.step(cmd[:, :4])
-        w = aero_wrench(k, r, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
-        w[0, :3] += t_max * cmd[0, 4] * r[0, :, 0]
-        data.xfrc_applied[body] = w[0]
-        ship = np.array([data.qpos[ship_q], 0.0, 0.0])
-        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, hook, vel6, 0)
-        rel = vel6[3:] - np.array([data.qvel[ship_dof], 0.0, 0.0])
-        f = gear((data.site_xpos[hook] - ship)[None], rel[None], np.array([on_deck]))[0]
-        data.qfrc_applied[:] = 0.0
-        mujoco.mj_applyFT(model, data, f, np.zeros(3), data.site_xpos[hook], body, data.qfrc_applied)
-        mujoco.mj_step(model, data)
+        on_deck, hook = _step(sc, servos.step(cmd[:, :4]), t_max * cmd[0, 4])
+        if on_deck and touchdown is None:
+            touchdown = path(hook, t)
+    gear = sc.gear
     assert touchdown is not None, "never touched down"
     dist, cross, _ = touchdown
     assert gear.engaged[0] >= 0 and abs(cross) < 1.0 and abs(dist) < 15.0
-    v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[ship_dof], 0, 0])
+    v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[sc.ship_dof], 0, 0])
     assert abs(v_rel @ axis) < 1.0
