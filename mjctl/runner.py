@@ -67,16 +67,13 @@ class _Recorder:
     def trial(self, i: int, length: int) -> dict[str, np.ndarray]:
         return {k: v[:length, i] for k, v in self.buffers.items()}
 
-    def trial_row(self, r: int) -> dict[str, np.ndarray]:
-        """Row r of every channel, (n, ...) arrays (a sample as ``add`` takes it)."""
-        return {k: v[r] for k, v in self.buffers.items()}
-
 
 def _sample(time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.ndarray]:
-    """Sample k of the recorded channels, (n, ...) arrays.  Channels that are functions of
-    these (errors, geometric and contact truth) are derived once at the end (``_derive``)."""
-    out = {"time": time_now, "qpos": state["qpos"], "qvel": state["qvel"], "act": state["act"], "ctrl": cmd,
-           "sensordata": sensordata}
+    """Sample k of the recorded channels, (n, ...) arrays, copied from the live state views so
+    that the sample outlives the step.  Channels that are functions of these (errors,
+    geometric and contact truth) are derived once at the end (``_errors``, ``_derive``)."""
+    out = {"time": np.array(time_now, float), "qpos": state["qpos"].copy(), "qvel": state["qvel"].copy(),
+           "act": state["act"].copy(), "ctrl": cmd, "sensordata": np.array(sensordata, float)}
     out.update({f"obs/{key}": v for key, v in obs.items()})
     out.update({f"ref/{key}": v for key, v in ref.items()})
     out["cmd/rotor_thrust"] = cmd
@@ -97,8 +94,17 @@ def _in_chunks(fn, m: int, chunk: int = 4096) -> dict[str, np.ndarray]:
     return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
 
 
+def _errors(scenario, recorder: _Recorder) -> np.ndarray:
+    """Tracking errors (K, n, channels) of every row of a recorder holding the scenario's
+    ``metric_keys``, in cache-sized chunks (element-wise: each value as if computed at its step)."""
+    flat = _flat(recorder)
+    rows = recorder.k * recorder.n
+    err = _in_chunks(lambda r: {"err": scenario.metric_errors({key: v[r] for key, v in flat.items()})}, rows)["err"]
+    return err.reshape(recorder.k, recorder.n, -1)
+
+
 def _derive(scenario, recorder: _Recorder, draws: dict[str, np.ndarray], sample_k: np.ndarray) -> None:
-    """Add the scenario's derived channels (``err/...``, ``truth/...``) to ``recorder``'s rows,
+    """Add the scenario's derived truth channels (``truth/...``) to ``recorder``'s rows,
     whose control-period index is ``sample_k`` (rows, n) (or (rows,) for all trials alike),
     in one vectorised call (element-wise, so each value is bit-identical to computing it at its
     own step), and drop the raw sensordata."""
@@ -159,8 +165,10 @@ def run_episode(env, controller, task_name: str = "",
         if timestep.last():
             status = task.status
             break
+    errors = _errors(sc, recorder)
     _derive(sc, recorder, task.draws, np.arange(recorder.k))
     arrays = recorder.trial(0, recorder.k)
+    arrays.update({f"err/{ch}": errors[:, 0, j] for j, ch in enumerate(sc.error_channels)})
     return TrialResult(seed, status, arrays, episode_meta(task_name, sc, controller, seed, status),
                        {key: v for key, v in arrays.items() if key == "time" or key.startswith("err/")})
 
@@ -193,8 +201,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
     n_control = scenario.n_control
     log = _Recorder(n, -(-n_control // log_every))  # samples k = 0, L, 2L, ...
     metric = _Recorder(n, n_control)  # what the errors need, every sample
-    latest = _Recorder(n, 1)  # the last sample, for trials that end between logged ones
-    final = _Recorder(n, 1)
+    final = _Recorder(n, 1)  # each trial's last sample, where it falls between logged ones
     final_k = np.zeros(n, dtype=np.int64)
     status = np.full(n, "running", dtype=object)
     length = np.full(n, n_control)
@@ -211,9 +218,6 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
         logged = k % log_every == 0
         if logged:
             log.add(sample)
-        else:
-            latest.k = 0
-            latest.add(sample)
         all_active = ids is None
         if all_active:  # the common case: plain copies, no boolean indexing
             ctrl[:] = cmd
@@ -236,9 +240,9 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
         length[ended] = k + 1
         if not logged and ended.any():
             if not final.buffers:
-                final.add(latest.trial_row(0))
+                final.add(sample)  # allocates; only the ended trials' rows are used
             for key, buf in final.buffers.items():
-                buf[0, ended] = latest.buffers[key][0, ended]
+                buf[0, ended] = np.asarray(sample[key])[ended]
             final_k[ended] = k
         if on_step is not None:
             on_step(k)
@@ -248,18 +252,19 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
                 break
             ids = np.flatnonzero(active)
     _derive(scenario, log, draws, np.arange(log.k) * log_every)
-    flat = _flat(metric)
-    errors = _in_chunks(lambda rows: {"err": scenario.metric_errors({key: v[rows] for key, v in flat.items()})},
-                        metric.k * n)["err"].reshape(metric.k, n, -1)
+    errors = _errors(scenario, metric)
     if final.buffers:
-        final.k = 1
         _derive(scenario, final, draws, final_k[None])
     results = []
     for i in range(n):
         last = int(length[i]) - 1
         arrays = log.trial(i, last // log_every + 1)
+        kept = np.arange(0, last + 1, log_every)
         if last % log_every:
             arrays = {key: np.concatenate([v, final.buffers[key][:1, i]]) for key, v in arrays.items()}
+            kept = np.r_[kept, last]
+        # the logged samples' errors are rows of the full-rate ones, not computed again
+        arrays.update({f"err/{ch}": errors[kept, i, j] for j, ch in enumerate(scenario.error_channels)})
         m = {"time": metric.buffers["time"][:last + 1, i]}
         m.update({f"err/{ch}": errors[:last + 1, i, j] for j, ch in enumerate(scenario.error_channels)})
         meta = {**episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])), "log_every": log_every}

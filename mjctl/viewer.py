@@ -263,7 +263,6 @@ class Viewer:
     def __init__(self, server, runs: list[Run] | None = None, study: Path | None = None):
         self.server = server
         self.runs: list[Run] = []
-        self.study = study
         self.index = study_index(study) if study is not None else {}
         self._lock = threading.RLock()
         self._nodes: list = []  # scene and GUI handles of the runs on show

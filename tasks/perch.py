@@ -210,7 +210,6 @@ class PerchScenario:
         self.tip_half_size = np.asarray(self.params["arm"]["tip_half_size_m"], float)
         self.n_sub = int(round(cfg.sim.control_dt_s / cfg.sim.physics_dt_s))
         self.force_every = int(round(cfg.sim.force_dt_s / cfg.sim.physics_dt_s))  # physics steps per force update
-        self._plane_points = np.stack([np.zeros(3), np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])])  # floor, wall
         self.n_control = int(round(cfg.perch.duration_s / cfg.sim.control_dt_s))
         dist = cfg.disturbance
         self._dist_amp = np.repeat([dist.translational_amp, dist.rotational_amp], 3)
@@ -218,7 +217,8 @@ class PerchScenario:
         inc = np.deg2rad(cfg.wall.inclination_deg)
         self.wall_normal = np.array([-np.sin(inc), 0.0, np.cos(inc)])  # toward the vehicle
         self.wall_point = np.array([cfg.wall.distance_m, 0.0, cfg.perch.altitude_m])
-        self._plane_normals = np.stack([np.array([0.0, 0.0, 1.0]), self.wall_normal])  # floor, wall
+        self._plane_points = np.stack([np.zeros(3), self.wall_point])  # floor, wall
+        self._plane_normals = np.stack([np.array([0.0, 0.0, 1.0]), self.wall_normal])
         self.x_approach = float(self.perch_x(0.0, clearance=cfg.perch.gap_m))
         self.x_touch = float(self.perch_x(0.0, clearance=-PRESS_DEPTH_M))
         self.x_perch = float(self.perch_x(np.deg2rad(cfg.perch.angle_deg)))
@@ -415,19 +415,15 @@ class PerchScenario:
     def derived_channels(self, samples: dict[str, np.ndarray], k: np.ndarray, trial: np.ndarray,
                          draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Channels that are functions of the recorded ones, for m samples at once: ``samples``
-        holds (m, ...) rows (qpos, qvel, act, sensordata, ref/...), ``k`` and ``trial`` each
-        row's control period and trial index.  Errors ``err/<channel>``, and the truth: the
-        injected disturbance, the arm's contact flag and force, the tip gap."""
+        holds (m, ...) rows (qpos, qvel, act, sensordata), ``k`` and ``trial`` each row's
+        control period and trial index.  The truth: the injected disturbance, the arm's contact
+        flag and force, the tip gap (the errors come from :meth:`metric_errors`)."""
         state = self.state_views(samples["qpos"], samples["qvel"], samples["act"])
-        ref = {key[4:]: v for key, v in samples.items() if key.startswith("ref/")}
-        err = self.errors(state, ref)
         contact = self.contact(samples["sensordata"])
-        out = {f"err/{ch}": err[:, i] for i, ch in enumerate(self.error_channels)}
-        out["truth/disturbance"] = self.disturbance(k * self.cfg.sim.control_dt_s, k, draws, trial)
-        out["truth/arm_contact"] = contact["arm_contact"][:, 0].astype(float)
-        out["truth/contact_force"] = contact["contact_force"]
-        out["truth/tip_gap"] = self.tip_gap(state)
-        return out
+        return {"truth/disturbance": self.disturbance(k * self.cfg.sim.control_dt_s, k, draws, trial),
+                "truth/arm_contact": contact["arm_contact"][:, 0].astype(float),
+                "truth/contact_force": contact["contact_force"],
+                "truth/tip_gap": self.tip_gap(state)}
 
     def wrench(self, t: np.ndarray, k: int, state: dict[str, np.ndarray], draws: dict[str, np.ndarray]) -> np.ndarray:
         """World wrench (n, 6) on the airframe's CoM this physics step: aero + disturbances."""
