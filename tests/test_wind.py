@@ -159,3 +159,6 @@ def test_sum_of_fields_gives_each_component_its_own_stream():
     total.reset(_rngs(0), 1.0)
     out = total(0.5, np.zeros((1, 3)))
     assert out[0, 0] != 10.0 and np.isfinite(out).all()
+    alone = DrydenTurbulence(50.0, 68.0)
+    alone.reset([np.random.default_rng(0).spawn(2)[1]], 1.0)  # the child stream the sum gave it
+    np.testing.assert_allclose(out - [10.0, 0.0, 0.0], alone(0.5, np.zeros((1, 3))), atol=1e-12)
