@@ -57,7 +57,7 @@ class _Recorder:
         if not self.buffers:
             for key, v in sample.items():
                 v = np.asarray(v, dtype=float)
-                # np.zeros (calloc), not np.empty: measured here, the pages numpy's empty
+                # np.zeros (calloc), not np.empty (scripts/recorder_alloc_check.py): the pages numpy's empty
                 # madvises as huge pages cost ~8x more to fault in, sample by sample
                 self.buffers[key] = np.zeros((self.capacity, self.n) + v.shape[1:])
         for key, v in sample.items():
