@@ -13,6 +13,7 @@ import numpy as np
 
 from mjctl.registry import Registry
 
+from .acls import P0_TIME_SCALE, P0_TIMES, ACLSCascade
 from .cascade import QuadrotorCascade
 from .laws import APIDLaw, ASOCCLaw, SOCCLaw, STSMCLaw, TSMCLaw
 from .tuning import CHANNELS, ChannelTuning
@@ -64,14 +65,46 @@ def _make_apid(t: dict, zeta: float, dt: float):
     return [APIDLaw(kp[s], ki[s], kd[s], dt, i_limit=t["D"][s] / ki[s]) for s in (_POS, _ATT)]
 
 
-def make(name: str, params: dict, dt: float, gains: dict[str, str | float | tuple] | None = None) -> QuadrotorCascade:
+# P0's carrier landing variants (controllers.acls): (law, disturbance observer, predictor)
+_ACLS_VARIANTS = {"ftc": ("ftc", False, False), "ptc": ("ptc", False, False),
+                  "ptc_dob": ("ptc", True, False), "ptc_dobp": ("ptc", True, True)}
+for _name, (_law, _dob, _pred) in _ACLS_VARIANTS.items():
+    CONTROLLERS.add(_name, tags=("carrier", "P0") + (("proposed",) if _pred else ()))(
+        lambda params, dt, times, law=_law, dob=_dob, pred=_pred, name=_name:
+        ACLSCascade(name, params, dt, law=law, dob=dob, predictor=pred, times=times))
+
+
+def _make_acls(name: str, params: dict, dt: float, gains: dict) -> ACLSCascade:
+    """An ACLS variant; ``gains`` may set the loops' predefined times (s): y, h, chi, attitude,
+    gamma, rates, V, or ``time_scale`` (P0's times times this; default P0_TIME_SCALE)."""
+    known = list(P0_TIMES) + ["time_scale"]
+    values = {}
+    for key, value in (gains or {}).items():
+        if key not in known:
+            raise ValueError(f"unknown gain {key!r} for {name}; known gains: {', '.join(known)}")
+        try:
+            values[key] = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"gain {key}={value!r}: expected a number of seconds") from None
+        if not values[key] > 0:
+            raise ValueError(f"gain {key}={value!r}: expected > 0")
+    scale = values.pop("time_scale", P0_TIME_SCALE)
+    times = {key: scale * v for key, v in P0_TIMES.items()}
+    times.update(values)
+    return CONTROLLERS.get(name)(params, dt, times)
+
+
+def make(name: str, params: dict, dt: float, gains: dict[str, str | float | tuple] | None = None):
     """Build controller ``name`` for a vehicle's nominal ``params`` at control period ``dt``.
 
-    ``gains`` overrides fields of :class:`ChannelTuning` (wn, zeta, disturbance_bound,
-    disturbance_rate_bound, observer_bandwidth_factor); an unknown key or an invalid value raises
-    ValueError naming it.
+    Perching laws: ``gains`` overrides fields of :class:`ChannelTuning` (wn, zeta,
+    disturbance_bound, disturbance_rate_bound, observer_bandwidth_factor).  Carrier (ACLS)
+    variants: ``gains`` sets predefined times (``_make_acls``).  An unknown key or an invalid
+    value raises ValueError naming it.
     """
     factory = CONTROLLERS.get(name)
+    if "carrier" in CONTROLLERS.tags(name):
+        return _make_acls(name, params, dt, gains or {})
     tuning = ChannelTuning()
     known = [f.name for f in dataclasses.fields(ChannelTuning)]
     for key, value in (gains or {}).items():
@@ -93,4 +126,4 @@ def make(name: str, params: dict, dt: float, gains: dict[str, str | float | tupl
     return controller
 
 
-__all__ = ["CONTROLLERS", "ChannelTuning", "QuadrotorCascade", "make"]
+__all__ = ["CONTROLLERS", "ACLSCascade", "ChannelTuning", "QuadrotorCascade", "make"]

@@ -1,6 +1,6 @@
 """P0's automatic carrier landing system (Sec. 4): a five-loop cascade on one sliding-mode law.
 
-STATUS (work in progress, not registered as a controller yet): with P0's predefined times the
+STATUS: registered as ``ftc``, ``ptc``, ``ptc_dob``, ``ptc_dobp`` (controllers/__init__.py).  With P0's predefined times the
 cascade is unstable on the A-4 with P0's servo limits: a predefined-time field's gain never
 falls below 4 / (rho T) per term (1.7 /s for the 12 s guidance loop with its two terms), and
 the loops' bandwidths end up within a factor of 2 of each other, too close for a four-level
@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mjctl import frames
 from mjctl.aero.fixedwing import FixedWingCoefficients
 
 from .blocks import (
@@ -70,6 +71,13 @@ GAMMA_SPAN = np.deg2rad(6.0)  # flight-path commands within +-6 deg of the path'
 RATE_MAX = np.array([0.6, 0.25, 0.25])  # p, q, r, rad/s
 # command shaping: the rates at which the reference models may move the inner loops' commands
 REF_RATE_MAX = {"gamma": 0.05, "chi": 0.08, "mu": np.deg2rad(15.0), "rates": np.array([1.0, 0.3, 0.3])}
+# the loops that observe (and predict) their disturbance.  P0 Appendix A puts disturbances in
+# the guidance (d_1: the wind itself), heading (d_chi), flight-path (d_gamma) and speed (d_V)
+# channels.  Measured here (carrier.experiment2, 4 seeds, ptc_dob): observers in y, h and V
+# give longitudinal ME 0.61 m / lateral 2.73 m (ptc: 2.39 / 7.19); adding the gamma observer
+# doubles the longitudinal error (1.34 m), adding the chi one makes the lateral loop oscillate
+# (10.7 m, one crash, one bolter): their fast estimates of turbulence feed the inner loops
+DOB_LOOPS = ("y", "h", "V")
 # boundary layers of the predefined-time fields (pt_field's floor), per loop, in its units
 FLOORS = {"y": 1.0, "h": 1.0, "chi": 0.05, "attitude": 0.05, "gamma": 0.02, "rates": 0.05, "V": 1.0}
 
@@ -101,9 +109,12 @@ class _FiniteTimeSlidingMode:
 class _Loop:
     """One loop: law + optional observer (+ predictor) for k channels, x' = f + g u + d."""
 
-    def __init__(self, period: float, k: int, dt: float, law: str, dob: bool, predictor: bool, gain: float = 0.5,
-                 floor: float = 0.0):
+    def __init__(self, period: float, k: int, dt: float, law: str, dob: bool, predictor: bool, floor: float = 0.0):
         self.k, self.dt, self.dob, self.predictor = k, dt, dob, predictor
+        # the linear gain k of the law scales with the loop's predefined time, like the field's
+        # own linear term 2 / (rho T): one k for all loops (0.5 /s before) made every loop about
+        # equally fast whatever its T, and the lateral cascade (y -> chi -> mu) oscillated
+        gain = 1.0 / (RHO * period)
         self.law = (PredefinedTimeSlidingMode(period, period, RHO, k=gain, dt=dt, floor=floor) if law != "ftc"
                     else _FiniteTimeSlidingMode(period, gain, dt))
         self.observer = PredefinedTimeDisturbanceObserver(T_OBS, RHO, k_d=0.0, eps=0.05, dt=dt,
@@ -115,14 +126,15 @@ class _Loop:
         self.law.reset(e0)
         self.observer.reset(x0)
         self.ffrls.reset(e0.shape[0], self.k)
-        self.d_comp = np.zeros_like(e0)
+        self.d_hat = np.zeros_like(e0)  # the observer's estimate
+        self.d_comp = np.zeros_like(e0)  # what the law compensates: d_hat, or its FFRLS fusion
         self._known = None
 
     def control(self, x, x_d, xd_rate, f, g):
         """u (n, k) for this period; g is (n, k) (diagonal) here."""
         if self.dob and self._known is not None:
-            d_hat = self.observer.update(x, self._known)
-            self.d_comp = self.ffrls.update(d_hat) if self.predictor else d_hat
+            self.d_hat = self.observer.update(x, self._known)
+            self.d_comp = self.ffrls.update(self.d_hat) if self.predictor else self.d_hat
         self._theta_prev = self.law.theta_i.copy()
         u = self.law(x_d - x, xd_rate, f, g, self.d_comp)
         return u
@@ -156,7 +168,8 @@ class ACLSCascade:
         self.lo = np.array([s["flap"][0], s["elevator"][0], s["aileron"][0], s["rudder"][0], 0.0])
         self.hi = np.array([s["flap"][1], s["elevator"][1], s["aileron"][1], s["rudder"][1], 1.0])
         self.times = {**TIMES, **(times or {})}
-        mk = lambda key, k: _Loop(self.times[key], k, self.dt, law, dob, predictor, floor=FLOORS[key])  # noqa: E731
+        mk = lambda key, k: _Loop(self.times[key], k, self.dt, law, dob and key in DOB_LOOPS, predictor,  # noqa: E731
+                                  floor=FLOORS[key])
         self.loops = {"chi": mk("chi", 1), "att": mk("attitude", 3), "gamma": mk("gamma", 1), "rates": mk("rates", 3),
                       "V": mk("V", 1)}
         self.guid_h = mk("h", 1)
@@ -166,15 +179,20 @@ class ACLSCascade:
                      for key, loop in (("gamma", "gamma"), ("chi", "chi"), ("mu", "attitude"), ("rates", "rates"))}
         self.n = 0
         self._diag: dict[str, np.ndarray] = {}
+        # the command already applied at the start (a task's approach trim: params["trim"])
+        self.trim_command = np.asarray(params.get("trim", {}).get("command", np.zeros(5)), float)
+        self.gains = {"law": law, "dob": dob, "predictor": predictor, "times_s": dict(self.times), "rho": RHO,
+                      "T_ref_s": T_REF, "T_obs_s": T_OBS}
 
     def reset(self, n: int, commands: np.ndarray | None = None) -> None:
         """Initialise for n aircraft; ``commands`` (n, 5) are the surfaces and throttle already
-        applied (the trim), which the nominal model uses until the first command.  At the first
-        observation the loops start on their sliding surfaces and the reference models at the
-        current state (no initial jump)."""
+        applied (default: the params' trim), which the nominal model uses until the first
+        command.  At the first observation the loops start on their sliding surfaces and the
+        reference models at the current state (no initial jump)."""
         self.n = n
         self._started = False
-        self.last = np.zeros((n, 5)) if commands is None else np.array(commands, float).reshape(n, 5)
+        start = self.trim_command if commands is None else commands
+        self.last = np.broadcast_to(np.asarray(start, float), (n, 5)).copy()
 
     def _start(self, obs, ref):
         col = lambda a: np.asarray(a, float).reshape(self.n, -1)  # noqa: E731
@@ -261,11 +279,11 @@ class ACLSCascade:
         x3_rate = np.concatenate([np.zeros((n, 2)), mu_r_rate], axis=1)
         # the law with g = 1 gives the wanted g3 omega; then solve for omega
         want = self.loops["att"].control(x3, x3_d, x3_rate, f3, np.ones((n, 3)))
-        omega_raw = np.linalg.solve(g3, want[:, :, None])[:, :, 0]
+        omega_raw = frames.solve3(g3, want)
         omega_d = np.clip(omega_raw, -RATE_MAX, RATE_MAX)
         self.loops["att"].saturated(np.repeat((omega_d != omega_raw).any(axis=1, keepdims=True), 3, axis=1))
         omega = np.stack([obs["p"], obs["q"], obs["r"]], axis=1)
-        self.loops["att"].applied(f3, 1.0, (g3 @ omega[:, :, None])[:, :, 0])
+        self.loops["att"].applied(f3, 1.0, frames.rotate(g3, omega))
         omega_r, omega_r_rate = self.refs["rates"](omega_d)
 
         # body rates: omega' = J^-1 (M0 + B delta - omega x J omega)
@@ -275,20 +293,21 @@ class ACLSCascade:
         m0 = np.stack([qs * k.b * (k.Cl0 + k.Clb * beta + k.Clp * p * k.b * inv2v + k.Clr * r * k.b * inv2v),
                        qs * k.c * (k.Cm0 + k.Cma * alpha + k.Cmq * q * k.c * inv2v + k.Cmdf * flap),
                        qs * k.b * (k.Cn0 + k.Cnb * beta + k.Cnp * p * k.b * inv2v + k.Cnr * r * k.b * inv2v)], axis=1)
-        j_omega = omega @ self.inertia.T
-        f4 = (m0 - np.cross(omega, j_omega)) @ self.inertia_inv.T
+        inertia = np.broadcast_to(self.inertia, (n, 3, 3))
+        inertia_inv = np.broadcast_to(self.inertia_inv, (n, 3, 3))
+        f4 = frames.rotate(inertia_inv, m0 - frames.cross(omega, frames.rotate(inertia, omega)))
         b = np.zeros((n, 3, 3))  # columns: aileron, elevator, rudder
         b[:, 0, 0], b[:, 0, 2] = qs * k.b * k.Clda, qs * k.b * k.Cldr
         b[:, 1, 1] = qs * k.c * k.Cmde
         b[:, 2, 0], b[:, 2, 2] = qs * k.b * k.Cnda, qs * k.b * k.Cndr
-        b = self.inertia_inv[None] @ b
+        b = frames.mat_mat(inertia_inv, b)
         want = self.loops["rates"].control(omega, omega_r, omega_r_rate, f4, np.ones((n, 3)))
-        delta_raw = np.linalg.solve(b, want[:, :, None])[:, :, 0]
+        delta_raw = frames.solve3(b, want)
         lo, hi = self.lo[[2, 1, 3]], self.hi[[2, 1, 3]]
         delta = np.clip(delta_raw, lo, hi)
         self.loops["rates"].saturated(np.repeat((delta != delta_raw).any(axis=1, keepdims=True), 3, axis=1))
         aileron, elevator, rudder = delta[:, 0], delta[:, 1], delta[:, 2]
-        self.loops["rates"].applied(f4, 1.0, (b @ delta[:, :, None])[:, :, 0])
+        self.loops["rates"].applied(f4, 1.0, frames.rotate(b, delta))
 
         # APCS: V' = (T cos a cos b - D)/m - g sin(gamma)
         cd = k.CD0 + k.CDa * alpha + k.CDdf * flap_prev + k.CDk * (lift / qs) ** 2
@@ -301,8 +320,11 @@ class ACLSCascade:
 
         cmd = np.stack([flap, elevator, aileron, rudder, throttle], axis=1)
         self.last = np.minimum(np.maximum(cmd, self.lo), self.hi)
+        # the guidance loops' disturbance estimates (m/s: the wind's climb and cross-track
+        # components in P0's model), observed and compensated (P0 Fig. 16)
         self._diag = {"gamma_d": gamma_d[:, None], "chi_d": chi_d[:, None], "mu_d": mu_d[:, None], "omega_d": omega_d,
-                      "d_hat_h": self.guid_h.d_comp, "d_hat_y": self.guid_y.d_comp}
+                      "d_obs_h": self.guid_h.d_hat, "d_comp_h": self.guid_h.d_comp,
+                      "d_obs_y": self.guid_y.d_hat, "d_comp_y": self.guid_y.d_comp}
         return self.last.copy()
 
     def diagnostics(self) -> dict[str, np.ndarray]:

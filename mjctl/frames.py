@@ -147,6 +147,27 @@ def sig(x: np.ndarray, a: float | np.ndarray) -> np.ndarray:
     return np.abs(x) ** a * np.sign(x)
 
 
+def solve3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with a x = b for (n, 3, 3) matrices and (n, 3) vectors, by Cramer's rule written out
+    element-wise: each row's result is the same bit for bit whatever n (LAPACK's batched solve
+    and BLAS products need not be), which keeps batch trials equal to single episodes."""
+    c0 = cross(a[:, :, 1], a[:, :, 2])  # columns' cross products
+    c1 = cross(a[:, :, 2], a[:, :, 0])
+    c2 = cross(a[:, :, 0], a[:, :, 1])
+    det = a[:, 0, 0] * c0[:, 0] + a[:, 1, 0] * c0[:, 1] + a[:, 2, 0] * c0[:, 2]
+    x = np.empty_like(b, dtype=float)
+    x[:, 0] = (b[:, 0] * c0[:, 0] + b[:, 1] * c0[:, 1] + b[:, 2] * c0[:, 2]) / det
+    x[:, 1] = (b[:, 0] * c1[:, 0] + b[:, 1] * c1[:, 1] + b[:, 2] * c1[:, 2]) / det
+    x[:, 2] = (b[:, 0] * c2[:, 0] + b[:, 1] * c2[:, 1] + b[:, 2] * c2[:, 2]) / det
+    return x
+
+
+def dot3(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """a . v (n,) for (n, 3) rows and a (3,) or (n, 3) vector, written out (no BLAS)."""
+    v = np.asarray(v, float)
+    return a[:, 0] * v[..., 0] + a[:, 1] * v[..., 1] + a[:, 2] * v[..., 2]
+
+
 def mat_mat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a b for stacks of 3x3 matrices, element-wise (no BLAS): (n, 3, 3)."""
     return a[:, :, 0, None] * b[:, None, 0, :] + a[:, :, 1, None] * b[:, None, 1, :] + a[:, :, 2, None] * b[:, None, 2, :]

@@ -68,16 +68,19 @@ class _Recorder:
         return {k: v[:length, i] for k, v in self.buffers.items()}
 
 
-def _sample(time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.ndarray]:
+def _sample(scenario, draws, time_now, state, sensordata, obs, ref, cmd, diag) -> dict[str, np.ndarray]:
     """Sample k of the recorded channels, (n, ...) arrays, copied from the live state views so
     that the sample outlives the step.  Channels that are functions of these (errors,
-    geometric and contact truth) are derived once at the end (``_errors``, ``_derive``)."""
+    geometric and contact truth) are derived once at the end (``_errors``, ``_derive``);
+    truth that is not (a stateful wind field's value) the scenario hands over live
+    (``recorded_truth``)."""
     out = {"time": np.array(time_now, float), "qpos": state["qpos"].copy(), "qvel": state["qvel"].copy(),
            "act": state["act"].copy(), "ctrl": cmd, "sensordata": np.array(sensordata, float)}
     out.update({f"obs/{key}": v for key, v in obs.items()})
     out.update({f"ref/{key}": v for key, v in ref.items()})
-    out["cmd/rotor_thrust"] = cmd
+    out[scenario.command_channel] = cmd
     out.update({f"diag/{key}": v for key, v in diag.items()})
+    out.update(scenario.recorded_truth(draws))
     return out
 
 
@@ -123,11 +126,12 @@ def _derive(scenario, recorder: _Recorder, draws: dict[str, np.ndarray], sample_
     del recorder.buffers["sensordata"]
 
 
-def episode_meta(task_name: str, scenario, controller, seed: int, status: str) -> dict:
-    """Metadata for a trajectory file (self-contained: the compiled scene's MJCF included)."""
+def episode_meta(task_name: str, scenario, controller, seed: int, status: str, outcome: dict | None = None) -> dict:
+    """Metadata for a trajectory file (self-contained: the compiled scene's MJCF included);
+    ``outcome`` is the scenario's summary of the trial (e.g. where it touched down)."""
     from mjctl.config import to_dict
 
-    return {"task": task_name, "controller": controller.name, "gains": getattr(controller, "gains", {}),
+    return {"outcome": outcome or {}, "task": task_name, "controller": controller.name, "gains": getattr(controller, "gains", {}),
             "seed": int(seed), "status": status, "config": to_dict(scenario.cfg),
             "control_dt_s": scenario.cfg.sim.control_dt_s, "physics_dt_s": scenario.cfg.sim.physics_dt_s,
             "versions": {"mjctl": __version__, "mujoco": mujoco.__version__},
@@ -153,8 +157,8 @@ def run_episode(env, controller, task_name: str = "",
         ref = {key[4:]: v for key, v in batched.items() if key.startswith("ref_")}
         cmd = controller(t, obs, ref)
         d = physics.data
-        recorder.add(_sample(np.array([d.time]), task.state(physics), d.sensordata[None], obs, ref, cmd,
-                             controller.diagnostics()))
+        recorder.add(_sample(sc, task.draws, np.array([d.time]), task.state(physics), d.sensordata[None], obs, ref,
+                             cmd, controller.diagnostics()))
         try:
             timestep = env.step(cmd[0])
         except PhysicsError:
@@ -169,7 +173,8 @@ def run_episode(env, controller, task_name: str = "",
     _derive(sc, recorder, task.draws, np.arange(recorder.k))
     arrays = recorder.trial(0, recorder.k)
     arrays.update({f"err/{ch}": errors[:, 0, j] for j, ch in enumerate(sc.error_channels)})
-    return TrialResult(seed, status, arrays, episode_meta(task_name, sc, controller, seed, status),
+    meta = episode_meta(task_name, sc, controller, seed, status, sc.outcome(task.draws, 0))
+    return TrialResult(seed, status, arrays, meta,
                        {key: v for key, v in arrays.items() if key == "time" or key.startswith("err/")})
 
 
@@ -189,12 +194,12 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
     batch = mujoco.batch.Batch(model, nsim=n, nthread=nthread)
     draws = scenario.sample(seeds)
     bid = scenario.body_id
-    batch.expand("body_inertia")[:, bid] = draws["inertia_true"]
+    scenario.perturb_batch(batch, draws)  # per-trial model fields (e.g. the true inertia)
     batch.set_const()
     batch.reset()
     qpos, qvel, act, ctrl = (batch.bind(f) for f in ("qpos", "qvel", "act", "ctrl"))
     xfrc, time_now, sensordata = batch.bind("xfrc_applied"), batch.bind("time"), batch.bind("sensordata")
-    qpos[:] = scenario.initial_qpos(n)
+    qpos[:], qvel[:] = scenario.initial_state(draws)
     batch.forward()
     state = scenario.state_views(qpos, qvel, act)
     controller.reset(n)
@@ -213,16 +218,18 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
         obs = scenario.observe(k, state, draws, sensordata)
         ref = scenario.reference(t, draws)
         cmd = controller(t, obs, ref)
-        sample = _sample(time_now, state, sensordata, obs, ref, cmd, controller.diagnostics())
+        sample = _sample(scenario, draws, time_now, state, sensordata, obs, ref, cmd, controller.diagnostics())
         metric.add({key: sample[key] for key in ("time", *scenario.metric_keys)})
         logged = k % log_every == 0
         if logged:
             log.add(sample)
         all_active = ids is None
-        if all_active:  # the common case: plain copies, no boolean indexing
-            ctrl[:] = cmd
-        else:
-            ctrl[active] = cmd[active]
+        actuators = scenario.actuate(cmd, draws)  # MuJoCo ctrl, or None where force models act
+        if actuators is not None:
+            if all_active:  # the common case: plain copies, no boolean indexing
+                ctrl[:] = actuators
+            else:
+                ctrl[active] = actuators[active]
         every = scenario.force_every
         for _ in range(scenario.n_sub // every):
             wrench = scenario.wrench(time_now.copy(), k, state, draws)
@@ -234,7 +241,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
             scenario.refresh_state(state)
         contact = scenario.contact(sensordata)
         scenario.update_mission((k + 1) * dt, state, contact, draws)
-        now = scenario.status((k + 1) * dt, state, time_now, contact, last=k + 1 >= n_control)
+        now = scenario.status((k + 1) * dt, state, time_now, contact, draws, last=k + 1 >= n_control)
         ended = active & (now != "running")
         status[ended] = now[ended]
         length[ended] = k + 1
@@ -267,6 +274,7 @@ def run_batch(scenario, controller, seeds, task_name: str = "", nthread: int = 0
         arrays.update({f"err/{ch}": errors[kept, i, j] for j, ch in enumerate(scenario.error_channels)})
         m = {"time": metric.buffers["time"][:last + 1, i]}
         m.update({f"err/{ch}": errors[:last + 1, i, j] for j, ch in enumerate(scenario.error_channels)})
-        meta = {**episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i])), "log_every": log_every}
+        meta = {**episode_meta(task_name, scenario, controller, int(seeds[i]), str(status[i]),
+                               scenario.outcome(draws, i)), "log_every": log_every}
         results.append(TrialResult(int(seeds[i]), str(status[i]), arrays, meta, m))
     return results

@@ -19,9 +19,6 @@ from pathlib import Path
 from mjctl import metrics, trajectory
 from mjctl.runner import run_batch
 
-OK_STATUS = "completed"
-FULL_LENGTH = ("completed", "time_limit")
-
 
 @dataclass
 class TrialRecord:
@@ -59,8 +56,8 @@ def _job(task: str, overrides: list[str], controller: str, gains: dict, seeds: l
         records = []
         for res in run_batch(scenario, ctrl, chunk, task_name=task, nthread=nthread, log_every=log_every):
             full = res.metric_arrays  # every control sample
-            m = {ch: metrics.tracking_metrics(full["time"], full[f"err/{ch}"]) for ch in scenario.error_channels} \
-                if res.length >= 2 else {}
+            errors = {ch: full[f"err/{ch}"] for ch in scenario.error_channels}
+            m = scenario.trial_metrics(full["time"], errors, res.meta["outcome"]) if res.length >= 2 else {}
             path = Path(out_dir) / controller / f"trial_{res.seed:05d}.npz"
             data = trajectory.encode(res.arrays, res.meta)
             if not return_files:
@@ -94,9 +91,11 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
     one, so the result does not depend on how the study was split.
 
     The summary follows the ``--json`` contract: {"task", "trials", "seed", "results":
-    {controller: {"failed": int, "metrics": {channel: {metric: {"mean", "std"}}}}}}; metrics
-    are over the trials that ran the whole episode ("completed" or "time_limit"), "failed"
-    counts every trial that did not complete the perch (crashed, diverged, time limit, error).
+    {controller: {"failed": int, "metrics": {channel: {metric: {"mean", "std"}}}}}} over the
+    task's table channels and metrics; metrics are over the trials whose status is one of the
+    scenario's ``metric_statuses`` (perching: ran the whole episode; carrier: touched down),
+    "failed" counts every trial whose status is not one of its ``ok_statuses`` (perched at the
+    end; arrested), errors included.
     """
     from mjctl.controllers import CONTROLLERS
     from mjctl.tasks import registry
@@ -141,7 +140,8 @@ def compare(task: str, controllers: list[str], trials: int, seed: int = 0, worke
                 records += recs
                 bar.update(1)
     bar.close()
-    summary = summarize(task, trials, seed, controllers, records)
+    scenario = registry.entry(task).scenario(registry.config(task, overrides))
+    summary = summarize(task, trials, seed, controllers, records, scenario)
     write_outputs(out, task, summary, records)
     return summary
 
@@ -200,25 +200,27 @@ def _progress(total: int, enabled: bool):
         return _Null()
 
 
-def summarize(task: str, trials: int, seed: int, controllers: list[str], records: list[TrialRecord]) -> dict:
+def summarize(task: str, trials: int, seed: int, controllers: list[str], records: list[TrialRecord],
+              scenario) -> dict:
+    """Mean and std of the scenario's table metrics per controller and channel (see ``compare``)."""
     results = {}
     for c in controllers:
         recs = [r for r in records if r.controller == c]
-        full = [r for r in recs if r.status in FULL_LENGTH and r.metrics]
-        channels = list(full[0].metrics) if full else []
+        full = [r for r in recs if r.status in scenario.metric_statuses and r.metrics]
         results[c] = {
-            "failed": sum(r.status != OK_STATUS for r in recs),
+            "failed": sum(r.status not in scenario.ok_statuses for r in recs),
             "status_counts": {s: sum(r.status == s for r in recs) for s in sorted({r.status for r in recs})},
-            "metrics": {ch: {m: metrics.summarize([r.metrics[ch][m] for r in full]) for m in metrics.METRICS}
-                        for ch in channels},
+            "metrics": {ch: {m: metrics.summarize([r.metrics[ch][m] for r in full]) for m in scenario.table_metrics}
+                        for ch in scenario.table_channels} if full else {},
         }
     return {"task": task, "trials": trials, "seed": seed, "results": results}
 
 
-def _fmt(stat: dict | None) -> str:
+def fmt_stat(stat: dict | None, digits: int = 3) -> str:
+    """'mean ± std' of a summary cell, 'n/a' where no trial had the value."""
     if not stat or stat["mean"] is None:
         return "n/a"
-    return f"{stat['mean']:.3f} ± {stat['std']:.3f}"
+    return f"{stat['mean']:.{digits}f} ± {stat['std']:.{digits}f}"
 
 
 def paper_table(task: str) -> dict:
@@ -227,7 +229,7 @@ def paper_table(task: str) -> dict:
     return getattr(registry.entry(task), "paper_metrics", None) or {}
 
 
-def tables_markdown(summary: dict, paper: dict) -> str:
+def tables_markdown(summary: dict, paper: dict, records=None) -> str:
     """P4-style Tables 1 (position) and 2 (attitude): ours mean ± std, the paper's beside."""
     lines = []
     groups = (("Table 1: position (m)", ("x", "y", "z")), ("Table 2: attitude (rad)", ("roll", "pitch", "yaw")))
@@ -240,7 +242,7 @@ def tables_markdown(summary: dict, paper: dict) -> str:
                 theirs = paper.get(c, {}).get(ch)
                 cells = []
                 for i, m in enumerate(metrics.METRICS):
-                    cells += [_fmt(ours.get(m)), f"{theirs[i]:.3f}" if theirs else "-"]
+                    cells += [fmt_stat(ours.get(m)), f"{theirs[i]:.3f}" if theirs else "-"]
                 lines.append(f"| {c} | {ch} | " + " | ".join(cells) + " |")
         lines.append("")
     lines.append("failed trials (not perched to the end): " + ", ".join(
@@ -249,21 +251,25 @@ def tables_markdown(summary: dict, paper: dict) -> str:
 
 
 def write_outputs(out: Path, task: str, summary: dict, records: list[TrialRecord]) -> None:
+    from mjctl.tasks import registry
+
+    entry = registry.entry(task)
     with open(out / "metrics.csv", "w", newline="") as f:
         w = csv.writer(f)
-        channels = next((list(r.metrics) for r in records if r.metrics), [])
-        w.writerow(["controller", "seed", "status", "samples"] + [f"{ch}_{m}" for ch in channels for m in metrics.METRICS] + ["error"])
+        columns = next(([(ch, m) for ch, ms in r.metrics.items() for m in ms] for r in records if r.metrics), [])
+        w.writerow(["controller", "seed", "status", "samples"] + [f"{ch}_{m}" for ch, m in columns] + ["error"])
         for r in sorted(records, key=lambda r: (r.controller, r.seed)):
-            vals = [r.metrics.get(ch, {}).get(m, math.nan) for ch in channels for m in metrics.METRICS]
+            vals = [r.metrics.get(ch, {}).get(m, math.nan) for ch, m in columns]
             w.writerow([r.controller, r.seed, r.status, r.length] + [f"{v:.6g}" for v in vals] + [r.error])
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     (out / "trials.json").write_text(json.dumps([{k: v for k, v in asdict(r).items() if k != "file_bytes"}
                                                  for r in records], indent=1))
-    (out / "table.md").write_text(tables_markdown(summary, paper_table(task)))
+    report = entry.report or tables_markdown
+    (out / "table.md").write_text(report(summary, paper_table(task), records))
     try:
         from mjctl import figures
 
-        figures.study_figures(out, summary, records)
+        (entry.figures or figures.study_figures)(out, summary, records)
     except Exception as exc:  # figures never cost the numbers
         (out / "figures_error.txt").write_text(f"{type(exc).__name__}: {exc}\n")
 

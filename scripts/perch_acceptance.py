@@ -19,7 +19,7 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("task")
     p.add_argument("--trials", type=int, default=4)
-    p.add_argument("--controllers", default=",".join(CONTROLLERS.names()))
+    p.add_argument("--controllers", default=",".join(CONTROLLERS.names("perch")))
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--gain", action="append", default=[])
     a = p.parse_args()

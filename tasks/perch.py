@@ -18,22 +18,20 @@ the position over to the wall) is in :mod:`mjctl.controllers.cascade`.
 
 from __future__ import annotations
 
-import collections
 import tomllib
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import mujoco
 import numpy as np
-from dm_control.mujoco import action_spec as mujoco_action_spec
-from dm_control.mujoco import wrapper as dm_wrapper
 from dm_control.rl import control
 from dm_control.utils import rewards
 
-from mjctl import assets, frames
+from mjctl import assets, frames, metrics
 from mjctl.aero.rotor import RotorGeometry, rotor_induced_drag, surface_effect
 from mjctl.config import ConfigError
-from mjctl.physics import FlightPhysics
+from mjctl.scenario_task import ScenarioTask
+from mjctl.scenario_task import make_environment as make_scenario_environment
 
 SCENE = ("scenes", "perch_wall.xml")
 VEHICLE_PARAMS = ("quadrotor", "params.toml")
@@ -193,6 +191,11 @@ class PerchScenario:
     """Batch-first perching scenario for one config (see the module docstring)."""
 
     error_channels = ERROR_CHANNELS
+    command_channel = "cmd/rotor_thrust"
+    ok_statuses = (STATUS_COMPLETED,)  # a study counts every other status as failed
+    metric_statuses = (STATUS_COMPLETED, STATUS_TIME_LIMIT)  # ran the whole episode: its metrics count
+    table_channels = ERROR_CHANNELS
+    table_metrics = metrics.METRICS
 
     def __init__(self, cfg: PerchTaskConfig):
         cfg.validate()
@@ -296,6 +299,43 @@ class PerchScenario:
         return {"seed": seeds, "phase": phase, "offset": offset, "noise": noise, "sensor": sensor,
                 "inertia_true": inertia_scale * self.inertia_nominal_model[None, :],
                 "touch_time": np.full(n, np.nan), "touch_tip_z": np.full(n, cfg.perch.altitude_m + self.tip_body[2])}
+
+    def perturb_batch(self, batch, draws: dict[str, np.ndarray]) -> None:
+        """Each trial's true inertia (Case II: +-20 %) on its simulation in ``batch``."""
+        batch.expand("body_inertia")[:, self.body_id] = draws["inertia_true"]
+
+    def perturb_physics(self, model, draws: dict[str, np.ndarray]) -> None:
+        """The one-trial form of :meth:`perturb_batch` on a dm-control physics' model."""
+        model.body_inertia[self.body_id] = draws["inertia_true"][0]
+
+    def initial_state(self, draws: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """(qpos, qvel) of each trial at t = 0: on the floor, at rest."""
+        n = draws["seed"].shape[0]
+        return self.initial_qpos(n), np.zeros((n, 6))
+
+    def actuate(self, cmd: np.ndarray, draws: dict[str, np.ndarray]) -> np.ndarray:
+        """The rotor thrust commands (n, 4) N go to the MuJoCo motor actuators as they are."""
+        return cmd
+
+    def recorded_truth(self, draws: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Nothing live: every truth channel derives from the recorded state (derived_channels)."""
+        return {}
+
+    def outcome(self, draws: dict[str, np.ndarray], i: int) -> dict:
+        """Trial i's summary for its trajectory file: when the arm first touched the wall."""
+        touch = float(draws["touch_time"][i])
+        return {"touch_time_s": touch if np.isfinite(touch) else None}
+
+    def trial_metrics(self, time: np.ndarray, errors: dict[str, np.ndarray], outcome: dict) -> dict:
+        """P4's indices (IAE, ISE, ITAE, MSE, RMSE) of each error channel over the whole trial."""
+        return {ch: metrics.tracking_metrics(time, errors[ch]) for ch in self.error_channels}
+
+    def reward(self, state: dict[str, np.ndarray], ref: dict[str, np.ndarray], draws) -> np.ndarray:
+        """dm-control reward (n,): 1 within 2 cm and 0.02 rad of the reference, fading over 0.5."""
+        err = self.errors(state, ref)
+        pos = rewards.tolerance(np.linalg.norm(err[:, :3], axis=1), bounds=(0.0, 0.02), margin=0.5)
+        att = rewards.tolerance(np.linalg.norm(err[:, 3:], axis=1), bounds=(0.0, 0.02), margin=0.5)
+        return pos * att
 
     def initial_qpos(self, n: int) -> np.ndarray:
         """Resting on the legs on the floor at the origin, level (P4: start on the ground)."""
@@ -493,7 +533,7 @@ class PerchScenario:
             "body_floor": sensordata[:, self.sensor_slices["body_floor"]] > 0.5,
         }
 
-    def status(self, t: float, state: dict[str, np.ndarray], time_now: np.ndarray, contact: dict,
+    def status(self, t: float, state: dict[str, np.ndarray], time_now: np.ndarray, contact: dict, draws: dict,
                last: bool) -> np.ndarray:
         """Per-trial status after a control period (object array of STATUS_* strings)."""
         n = state["pos"].shape[0]
@@ -526,115 +566,12 @@ class PerchScenario:
 
 
 
-class PerchTask(control.Task):
-    """dm-control task over :class:`PerchScenario` with n = 1.
-
-    Action: the four rotor thrust commands, N (actuator ctrlrange).  Episode i of a task built
-    with ``seed`` S uses seed S + i.  ``self.status`` is the last episode's exit status.
-    """
-
-    def __init__(self, scenario: PerchScenario, seed: int = 0):
-        self.scenario = scenario
-        self.seed = int(seed)
-        self.episode = -1
-        self.status = STATUS_RUNNING
-        self.k = 0
-        # draws exist before the first episode, so that dm_control can build the observation
-        # spec from a physics that has not been reset yet
-        self.draws: dict[str, np.ndarray] = scenario.sample(np.array([self.seed]))
-        self._state: dict[str, np.ndarray] | None = None  # views of the physics' state
-        self._state_time = np.nan  # physics time at which _state's rotmat was computed
-        self._state_data = None  # the MjData the views are on
-        self._ref: tuple[int, dict[str, np.ndarray]] | None = None  # (k, reference at k)
-
-    # dm_control.rl.control.Task API -------------------------------------------------
-    def initialize_episode(self, physics: FlightPhysics) -> None:
-        sc = self.scenario
-        self.episode += 1
-        self.draws = sc.sample(np.array([self.seed + self.episode]))
-        physics.model.body_inertia[sc.body_id] = self.draws["inertia_true"][0]
-        mujoco.mj_setConst(physics.model.ptr, physics.data.ptr)
-        mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
-        physics.data.qpos[:] = sc.initial_qpos(1)[0]
-        physics.force_hook = self._apply_forces
-        physics.force_every = sc.force_every
-        self.k = 0
-        self.status = STATUS_RUNNING
-        self._state, self._ref = None, None
-
-    def state(self, physics) -> dict[str, np.ndarray]:
-        """The physics' state as the scenario's (1, ...) views (see ``state_views``); the
-        views are made once per episode and their derived entries refreshed when the physics'
-        clock has moved (every step, or MuJoCo's reset of an unstable simulation, moves it)."""
-        d = physics.data
-        if self._state is None or self._state_data is not d.ptr:
-            self._state = self.scenario.state_views(d.qpos[None], d.qvel[None], d.act[None])
-            self._state_data, self._state_time = d.ptr, d.time
-        elif d.time != self._state_time:
-            self.scenario.refresh_state(self._state)
-            self._state_time = d.time
-        return self._state
-
-    def reference(self) -> dict[str, np.ndarray]:
-        """The scenario's reference at this control period (computed once per period)."""
-        if self._ref is None or self._ref[0] != self.k:
-            sc = self.scenario
-            self._ref = (self.k, sc.reference(self.k * sc.cfg.sim.control_dt_s, self.draws))
-        return self._ref[1]
-
-    def _apply_forces(self, physics) -> None:
-        d = physics.data
-        wrench = self.scenario.wrench(np.array([d.time]), self.k, self.state(physics), self.draws)
-        d.xfrc_applied[self.scenario.body_id] = wrench[0]
-
-    def before_step(self, action, physics) -> None:
-        physics.set_control(np.asarray(action, float))
-
-    def after_step(self, physics) -> None:
-        self.k += 1
-        sc = self.scenario
-        sc.update_mission(self.k * sc.cfg.sim.control_dt_s, self.state(physics),
-                          sc.contact(physics.data.sensordata[None]), self.draws)
-
-    def action_spec(self, physics):
-        return mujoco_action_spec(physics)
-
-    def observation_dict(self, physics) -> dict[str, np.ndarray]:
-        """The observation with its batch axis (1, k), as the controllers take it."""
-        sc = self.scenario
-        obs = sc.observe(self.k, self.state(physics), self.draws, physics.data.sensordata[None])
-        ref = self.reference()
-        return {**obs, **{"ref_" + key: v for key, v in ref.items()}, "time": np.array([[physics.data.time]])}
-
-    def get_observation(self, physics):
-        return collections.OrderedDict((k, np.array(v[0], float)) for k, v in self.observation_dict(physics).items())
-
-    def get_reward(self, physics) -> float:
-        sc = self.scenario
-        err = sc.errors(self.state(physics), self.reference())[0]
-        pos = rewards.tolerance(float(np.linalg.norm(err[:3])), bounds=(0.0, 0.02), margin=0.5)
-        att = rewards.tolerance(float(np.linalg.norm(err[3:])), bounds=(0.0, 0.02), margin=0.5)
-        return float(pos * att)
-
-    def get_termination(self, physics):
-        sc = self.scenario
-        t = self.k * sc.cfg.sim.control_dt_s
-        contact = sc.contact(physics.data.sensordata[None])
-        status = sc.status(t, self.state(physics), np.array([physics.data.time]), contact,
-                           last=self.k >= sc.n_control)[0]
-        self.status = status
-        if status == STATUS_RUNNING:
-            return None
-        return 1.0 if status in (STATUS_COMPLETED, STATUS_TIME_LIMIT) else 0.0
+PerchTask = ScenarioTask  # the dm-control task over PerchScenario (mjctl.scenario_task)
 
 
 def make_environment(cfg: PerchTaskConfig, seed: int = 0) -> control.Environment:
     """A dm-control Environment for ``cfg`` (FlightPhysics, plain mj_step stepping)."""
-    scenario = PerchScenario(cfg)
-    physics = FlightPhysics.from_model(dm_wrapper.MjModel(scenario.build_model()))
-    task = PerchTask(scenario, seed=seed)
-    return control.Environment(physics, task, n_sub_steps=scenario.n_sub, legacy_step=False,
-                               time_limit=float("inf"))
+    return make_scenario_environment(PerchScenario(cfg), seed=seed)
 
 
 # P4 Tables 1 and 2 (Case II comparison, 100 Monte Carlo trials), as printed.

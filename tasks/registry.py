@@ -9,7 +9,7 @@ from typing import Any
 from mjctl.config import apply_overrides
 from mjctl.registry import Registry
 
-from . import perch
+from . import carrier, carrier_report, perch
 
 TASKS = Registry("task")
 
@@ -22,14 +22,21 @@ class TaskEntry:
     default_config: Callable[[], Any]
     scenario: type
     environment: Callable[..., Any]
-    paper_metrics: dict | None = None  # {controller: {channel: (IAE, ISE, ITAE, MSE, RMSE)}}
+    paper_metrics: dict | None = None  # {controller: {channel: the paper's table row}}
+    report: Callable[..., str] | None = None  # (summary, records, paper) -> markdown; None: P4's tables
+    figures: Callable[..., Any] | None = None  # (out_dir, summary, records) -> [png paths]; None: P4's
 
 
-def _register(name: str, default_config, scenario, environment, tags=(), paper=None):
-    entry = TaskEntry(name, default_config, scenario, environment, paper)
+def _register(name: str, default_config, scenario, environment, tags=(), paper=None, report=None, figures=None):
+    entry = TaskEntry(name, default_config, scenario, environment, paper, report, figures)
     TASKS.add(name, tags=tags)(lambda: entry)
 
 
+_register("carrier.experiment1", carrier.default_experiment1, carrier.CarrierScenario, carrier.make_environment,
+          ("P0", "carrier"), report=carrier_report.convergence_markdown, figures=carrier_report.experiment1_figures)
+_register("carrier.experiment2", carrier.default_experiment2, carrier.CarrierScenario, carrier.make_environment,
+          ("P0", "carrier"), paper=carrier.PAPER_TABLES_P0, report=carrier_report.tables_markdown,
+          figures=carrier_report.experiment2_figures)
 _register("perch.case1", perch.default_case1, perch.PerchScenario, perch.make_environment, ("P4", "perch"))
 _register("perch.case2", perch.default_case2, perch.PerchScenario, perch.make_environment, ("P4", "perch"),
           paper=perch.PAPER_METRICS_P4)

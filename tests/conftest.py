@@ -14,9 +14,19 @@ SHORT = ["perch.staging_end_s=1.0", "perch.approach_end_s=2.0", "perch.duration_
          "perch.climb_ramp_s=0.8", "perch.approach_ramp_s=0.8"]
 
 
+# a 3 s carrier approach, 2 s from the deck: the same for every carrier task
+SHORT_CARRIER = ["approach.duration_s=3.0", "approach.time_to_touchdown_s=2.0"]
+
+
 @pytest.fixture
 def short_overrides():
     return list(SHORT)
+
+
+@pytest.fixture
+def short_for():
+    """Short-episode overrides of any registered task: ``short_for(task) -> [--set ...]``."""
+    return lambda task: list(SHORT_CARRIER if task.startswith("carrier.") else SHORT)
 
 
 @pytest.fixture

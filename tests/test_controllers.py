@@ -30,7 +30,7 @@ def _ref(n, pitch=0.0):
             "pitch_acc": np.zeros((n, 1)), "perching": np.full((n, 1), float(pitch > 0))}
 
 
-@pytest.mark.parametrize("name", CONTROLLERS.names())
+@pytest.mark.parametrize("name", CONTROLLERS.names("perch"))
 def test_contract(name, rng):
     c = make(name, PARAMS, DT)
     assert isinstance(c, QuadrotorCascade) and c.dt == DT and c.name == name
@@ -45,7 +45,7 @@ def test_contract(name, rng):
         assert diag and all(v.shape[0] == n and np.all(np.isfinite(v)) for v in diag.values())
 
 
-@pytest.mark.parametrize("name", CONTROLLERS.names())
+@pytest.mark.parametrize("name", CONTROLLERS.names("perch"))
 def test_batch_is_row_independent(name, rng):
     """Trial k of a batch gets exactly what it would get alone (lock-step Monte Carlo)."""
     obs, ref = _obs(rng, 5)

@@ -11,12 +11,17 @@ from mjctl.tasks import TASKS, registry
 
 
 @pytest.mark.parametrize("name", TASKS.names())
-def test_dm_control_battery(name, short_overrides):
-    env = registry.load(name, seed=0, overrides=short_overrides)
+def test_dm_control_battery(name, short_for):
+    env = registry.load(name, seed=0, overrides=short_for(name))
     action_spec = env.action_spec()
     obs_spec = env.observation_spec()
-    assert action_spec.shape == (4,)
-    np.testing.assert_allclose(action_spec.minimum, 0.0)
+    if name.startswith("perch."):  # four rotor thrusts, N
+        assert action_spec.shape == (4,)
+        np.testing.assert_allclose(action_spec.minimum, 0.0)
+    else:  # flap, elevator, aileron, rudder (rad) within P0's limits, throttle 0..1
+        assert action_spec.shape == (5,)
+        np.testing.assert_allclose(action_spec.minimum[[0, 4]], [np.deg2rad(-15.0), 0.0])
+        np.testing.assert_allclose(action_spec.maximum[[0, 4]], [np.deg2rad(25.0), 1.0])
     ts = env.reset()
     assert set(ts.observation) == set(obs_spec)
     previous = None
@@ -56,7 +61,7 @@ def test_hover_keyframe_balances_weight():
 
 
 def test_unknown_task_and_set_key_are_clear_errors():
-    with pytest.raises(UnknownNameError, match="known tasks: perch.case1, perch.case2"):
+    with pytest.raises(UnknownNameError, match="known tasks: carrier.experiment1, carrier.experiment2, perch.case1, perch.case2"):
         registry.load("perch.case3")
     with pytest.raises(ConfigError, match="unknown --set key 'wall.angle'.*wall.inclination_deg"):
         registry.config("perch.case1", ["wall.angle=75"])

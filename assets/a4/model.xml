@@ -8,6 +8,10 @@
     <default class="a4_visual">
       <geom contype="0" conaffinity="0" group="2" mass="0"/>
     </default>
+    <!-- the airframe collides (group 2, drawn): a fuselage or wing touching the ship is a crash -->
+    <default class="a4_airframe">
+      <geom contype="1" conaffinity="1" group="2" mass="0"/>
+    </default>
     <default class="a4_gear">
       <geom type="sphere" size="0.3" mass="0" group="3" friction="0.05 0.005 0.0001" priority="1"
             solref="0.03 1" solimp="0.9 0.95 0.01"/>
@@ -18,8 +22,8 @@
       <freejoint name="root"/>
       <!-- Iyy clipped to Ixx + Izz (A4.xml's 35116 exceeds it by 0.15 %, which no rigid body can) -->
       <inertial pos="0 0 0" mass="6010" diaginertia="7834 35062 27228"/>
-      <geom name="fuselage" class="a4_visual" type="capsule" fromto="-5.6 0 0.1 6.4 0 0.1" size="0.55" rgba="0.75 0.76 0.78 1"/>
-      <geom name="wing" class="a4_visual" type="box" pos="-0.6 0 -0.35" size="1.44 4.19 0.08" rgba="0.65 0.67 0.7 1"/>
+      <geom name="fuselage" class="a4_airframe" type="capsule" fromto="-5.6 0 0.1 6.4 0 0.1" size="0.55" rgba="0.75 0.76 0.78 1"/>
+      <geom name="wing" class="a4_airframe" type="box" pos="-0.6 0 -0.35" size="1.44 4.19 0.08" rgba="0.65 0.67 0.7 1"/>
       <geom name="fin" class="a4_visual" type="box" pos="-5.0 0 1.4" size="0.9 0.06 1.2" rgba="0.65 0.67 0.7 1"/>
       <geom name="htail" class="a4_visual" type="box" pos="-5.3 0 1.9" size="0.6 1.7 0.05" rgba="0.65 0.67 0.7 1"/>
       <geom name="nose_gear" class="a4_gear" pos="5.97 0 -1.208"/>

@@ -27,7 +27,7 @@
     <body name="ship" pos="0 0 0">
       <joint name="ship_surge" type="slide" axis="1 0 0"/>
       <inertial pos="0 0 10" mass="1e8" diaginertia="1e12 1e13 1e13"/>
-      <geom name="hull" type="box" size="150 20 9.5" pos="0 0 9.5" material="hull" contype="0" conaffinity="0" group="2"/>
+      <geom name="hull" type="box" size="150 20 9.5" pos="0 0 9.5" material="hull" group="2"/>
       <geom name="flight_deck" type="box" size="166 38 0.25" pos="0 0 19.75" material="deck" friction="0.7 0.005 0.0001"/>
       <!-- the landing area (centreline, wires, desired touchdown point) is placed by
            mjctl.arresting_gear.CarrierGeometry.add_to_spec from the deck angle and wire layout -->

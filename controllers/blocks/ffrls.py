@@ -79,11 +79,19 @@ class FFRLSPredictor:
         return (weights * self.predictions).sum(axis=2)
 
     def predict(self) -> np.ndarray:
-        """d_{t+1} .. d_{t+H} (n, c, H) from the current model, iterating on its own output."""
+        """d_{t+1} .. d_{t+H} (n, c, H) from the current model, iterating on its own output.
+
+        Each prediction is held inside the regressor window's range widened by its spread on
+        either side, [lo - (hi - lo), hi + (hi - lo)]: an AR model identified on a short,
+        poorly exciting stretch can have roots outside the unit circle, and iterating it ten
+        steps then overflows (seen in carrier.experiment2: one 10-step prediction of 1e15 m/s)
+        before the error variances can down-weight it."""
         reg = self.history.copy()
+        lo, hi = reg.min(axis=2), reg.max(axis=2)
+        lo, hi = lo - (hi - lo), hi + (hi - lo)
         out = np.empty(self.a.shape[:2] + (self.horizon,))
         for i in range(self.horizon):
-            nxt = (self.a * reg).sum(axis=2)
+            nxt = np.minimum(np.maximum((self.a * reg).sum(axis=2), lo), hi)
             out[..., i] = nxt
             reg = np.concatenate([nxt[..., None], reg[..., :-1]], axis=2)
         return out
