@@ -1,15 +1,16 @@
 """P0's automatic carrier landing system (Sec. 4): a five-loop cascade on one sliding-mode law.
 
-STATUS: registered as ``ftc``, ``ptc``, ``ptc_dob``, ``ptc_dobp`` (controllers/__init__.py).  With P0's predefined times the
-cascade is unstable on the A-4 with P0's servo limits: a predefined-time field's gain never
-falls below 4 / (rho T) per term (1.7 /s for the 12 s guidance loop with its two terms), and
-the loops' bandwidths end up within a factor of 2 of each other, too close for a four-level
-cascade with a 30 deg bank limit and 40 deg/s surface rates (``scripts/acls_harness.py
---time-scale 1``).  Every predefined time is therefore P0's times ``P0_TIME_SCALE`` = 5
-(4 diverges, 5 and 6 converge; `--time-scale` reproduces), a documented deviation: from P0's
-Experiment 1 errors (3 m, 3 m, 3 m/s, 1 deg, 1 deg) all states converge well inside the scaled
-bounds (tests/test_acls.py), but P0's claim of convergence within 10-12 s (position) and 5 s
-(V, alpha, beta) is not reproduced here.
+Registered as ``ftc``, ``ptc``, ``ptc_dob``, ``ptc_dobp`` (controllers/__init__.py) and flown
+by the carrier tasks (tasks/carrier.py).  With P0's own predefined times the cascade is unstable
+on the A-4 with P0's servo limits: a predefined-time field's gain never falls below 4 / (rho T)
+per term (1.7 /s for the 12 s guidance loop), and P0's times leave the loops' bandwidths within
+a factor of 1.5-2 of each other, too close for a four-level cascade with a 30 deg bank limit and
+40 deg/s surface rates.  Measured on carrier.experiment2 without wind (``mjctl run
+carrier.experiment2 --controller ptc --gain time_scale=S --set wind.enabled=false``): S = 1 the
+lateral error grows to 300 m, S = 2 crashes, S = 3 lands with a +-1.2 m lateral oscillation,
+S = 5 converges smoothly.  Every predefined time is therefore P0's x ``P0_TIME_SCALE`` = 5, a
+documented deviation: Experiment 1's errors converge inside the scaled bounds (5-22 s), but
+P0's claim of convergence within 10-12 s (position) and 5 s (V, alpha, beta) is not reproduced.
 
     guidance      (y, h) path errors      -> course and flight-path commands (chi_d, gamma_d)
     heading       chi                     -> bank command mu_d
@@ -22,7 +23,7 @@ Every loop is a first-order system x' = f + g u + d with the nominal f, g of P0'
 flight-dynamics text), closed by one law per variant:
 
     ptc       predefined-time SMC (controllers.blocks.PredefinedTimeSlidingMode), rho = 0.4
-    ptc_dob   + predefined-time disturbance observer d_hat in every loop
+    ptc_dob   + predefined-time disturbance observers d_hat in the loops of DOB_LOOPS (y, h, V)
     ptc_dobp  + FFRLS AR(5) prediction of d_hat, fused over 10 steps (d_cp replaces d_hat)
     ftc       finite-time SMC of the same structure: s = e + int k1 sig(e)^a, u = g^-1(x_d' - f +
               k1 sig(e)^a + k2 sig(s)^a + k s), a = 0.6, with k1 = k2 = 1 / (T (1 - a)): the
@@ -59,7 +60,7 @@ from .blocks.signals import sig
 
 RHO = 0.4
 P0_TIMES = {"y": 12.0, "h": 10.0, "chi": 8.0, "attitude": 6.0, "gamma": 6.0, "rates": 4.0, "V": 8.0}  # P0 Sec. 5.1
-P0_TIME_SCALE = 5.0  # see STATUS in the module doc
+P0_TIME_SCALE = 5.0  # the module doc says why (P0's own times are unstable here)
 TIMES = {key: P0_TIME_SCALE * v for key, v in P0_TIMES.items()}
 T_REF = T_OBS = 3.0
 FTC_POWER = 0.6

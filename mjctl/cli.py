@@ -33,7 +33,7 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from mjctl import metrics, trajectory
+    from mjctl import trajectory
     from mjctl.controllers import make
     from mjctl.runner import run_episode
     from mjctl.tasks import registry
@@ -55,10 +55,13 @@ def _cmd_run(args) -> int:
     a = result.arrays
     print(f"{args.task} {args.controller} seed {args.seed}: {result.status} after {a['time'][-1]:.2f} s "
           f"({result.length} samples, {wall:.1f} s wall)")
+    if result.meta.get("outcome"):
+        print("  " + ", ".join(f"{k} {v:.3f}" if isinstance(v, float) else f"{k} {v}"
+                               for k, v in result.meta["outcome"].items()))
     if result.length >= 2:
-        for ch in sc.error_channels:
-            m = metrics.tracking_metrics(a["time"], a[f"err/{ch}"])
-            print(f"  {ch:5s} " + "  ".join(f"{k} {v:.4f}" for k, v in m.items()))
+        m = sc.trial_metrics(a["time"], {ch: a[f"err/{ch}"] for ch in sc.error_channels}, result.meta["outcome"])
+        for ch, values in m.items():
+            print(f"  {ch:12s} " + "  ".join(f"{k} {v:.4f}" for k, v in values.items()))
     print(f"trajectory: {path}")
     if viewer is not None:
         viewer.set_runs([viewer_mod.run_from_arrays(result.arrays, result.meta, viewer_mod.PALETTE[0], str(path))])

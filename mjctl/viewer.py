@@ -30,8 +30,12 @@ PALETTE = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 1
            (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
 VISIBLE_GROUPS = 3  # MuJoCo's viewer shows geom groups 0, 1 and 2 by default
 SPEEDS = ("0.1", "0.25", "0.5", "1", "2", "4")
-FORCE_SCALE_M_PER_N = 0.5  # contact-force arrows: 0.5 m per newton (the perching quadrotor weighs 0.27 N)
-ACCEL_SCALE_S2 = 0.1  # disturbance arrows: 0.1 m per m/s^2
+# arrows are scaled to the vehicle, so that a quadrotor and a carrier aircraft both read: a
+# contact force of the vehicle's weight is FORCE_ARROW_SIZES vehicle sizes long, a disturbance
+# acceleration of 1 g and a wind of 10 m/s are one vehicle size
+FORCE_ARROW_SIZES = 2.0
+ACCEL_ARROW_PER_G = 1.0
+WIND_ARROW_PER_10MPS = 1.0
 FOLLOW_OFFSET_M = np.array([-0.15, -0.45, 0.12])  # follow camera's start: behind-left of and above the vehicle
 
 
@@ -133,6 +137,18 @@ class Run:
     @property
     def time(self) -> np.ndarray:
         return self.arrays["time"]
+
+    @property
+    def size_m(self) -> float:
+        """The vehicle's size: twice the largest bounding radius of its drawn geoms, m."""
+        b = self.vehicle
+        radii = [self.model.geom_rbound[g] + np.linalg.norm(self.model.geom_pos[g])
+                 for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == b]
+        return 2.0 * float(max(radii, default=0.1))
+
+    @property
+    def weight_n(self) -> float:
+        return float(self.model.body_subtreemass[self.vehicle] * np.linalg.norm(self.model.opt.gravity))
 
     def index_at(self, t: float) -> int:
         """The sample at or just before time t (clamped to the run)."""
@@ -390,15 +406,15 @@ class Viewer:
         com = run.vehicle_pos()
         if len(com) > 1:
             self._nodes.append(scene.add_line_segments(
-                f"/paths/r{r}/flown", np.stack([com[:-1], com[1:]], axis=1), run.color, thickness=0.003))
+                f"/paths/r{r}/flown", np.stack([com[:-1], com[1:]], axis=1), run.color, thickness=0.015 * run.size_m))
         if "ref/position" in a and len(a["ref/position"]) > 1:
             ref = a["ref/position"]
             light = tuple(int(0.5 * c + 127) for c in run.color)
             self._nodes.append(scene.add_line_segments(
-                f"/paths/r{r}/reference", np.stack([ref[:-1], ref[1:]], axis=1), light, thickness=0.002))
+                f"/paths/r{r}/reference", np.stack([ref[:-1], ref[1:]], axis=1), light, thickness=0.01 * run.size_m))
             wp = waypoints(ref)
             if len(wp):
-                self._nodes.append(scene.add_point_cloud(f"/paths/r{r}/waypoints", wp, light, point_size=0.02,
+                self._nodes.append(scene.add_point_cloud(f"/paths/r{r}/waypoints", wp, light, point_size=0.1 * run.size_m,
                                                          point_shape="circle"))
 
     def _add_legend(self) -> None:
@@ -491,22 +507,28 @@ class Viewer:
                     data = self._data.setdefault(r, mujoco.MjData(run.model))
                     points, forces = contacts(run.model, data, run.arrays, i)
                     if len(points):
+                        w = 0.01 * run.size_m
                         self._put(scene.add_point_cloud(f"/overlay/r{r}/contacts", points, (230, 30, 30),
-                                                        point_size=0.012, point_shape="circle"))
-                        seg = np.stack([points, points + FORCE_SCALE_M_PER_N * forces], axis=1)
+                                                        point_size=6 * w, point_shape="circle"))
+                        scale = FORCE_ARROW_SIZES * run.size_m / max(run.weight_n, 1e-9)
+                        seg = np.stack([points, points + scale * forces], axis=1)
                         self._put(scene.add_arrows(f"/overlay/r{r}/contact_forces", seg, (230, 30, 30),
-                                                   shaft_radius=0.002, head_radius=0.005, head_length=0.01))
+                                                   shaft_radius=w, head_radius=2.5 * w, head_length=5 * w))
                     else:
                         self._drop(f"/overlay/r{r}/contacts", f"/overlay/r{r}/contact_forces")
                 else:
                     self._drop(f"/overlay/r{r}/contacts", f"/overlay/r{r}/contact_forces")
-                dist = run.arrays.get("truth/disturbance")
+                # the disturbance: P4's injected acceleration, or the wind at the vehicle
+                dist, scale = run.arrays.get("truth/disturbance"), ACCEL_ARROW_PER_G * run.size_m / 9.81
+                if dist is None:
+                    dist, scale = run.arrays.get("truth/wind"), WIND_ARROW_PER_10MPS * run.size_m / 10.0
                 if self.show_dist.value and visible and dist is not None:
                     com = run.vehicle_pos(i)
-                    tip = com + ACCEL_SCALE_S2 * dist[i, :3]
+                    tip = com + scale * dist[i, :3]
+                    width = 0.01 * run.size_m
                     self._put(scene.add_arrows(f"/overlay/r{r}/disturbance", np.stack([com, tip])[None],
-                                               (120, 40, 200), shaft_radius=0.002, head_radius=0.005,
-                                               head_length=0.01))
+                                               (120, 40, 200), shaft_radius=width, head_radius=2.5 * width,
+                                               head_length=5 * width))
                 else:
                     self._drop(f"/overlay/r{r}/disturbance")
                 lines.append(f"{run.label}: t = {run.time[i]:.2f} s")

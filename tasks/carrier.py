@@ -29,9 +29,12 @@ Actuation: the controller's flap, elevator, aileron, rudder (rad) and throttle (
 through P0 Table A2's servos (mjctl.actuators) and an engine lag to the force models: aero
 (mjctl.aero.fixedwing, wind-relative), thrust along body x, and the arresting gear on the hook;
 all one world wrench at the CoM.  After touchdown the approach is over (P0's runs end there):
-surfaces neutral, idle.  Statuses: arrested (a wire caught and the aircraft stopped on deck),
-bolter (touched down, hook past the last wire), crashed (airframe on the ship, or in the sea),
-diverged, time_limit (no landing by the end), completed (Experiment 1: flew the whole time).
+flaps up, elevator at trim, idle, the autopilot keeping the wings level (``actuate``).
+
+Statuses: arrested (a wire caught and the aircraft stopped on deck), bolter (touched down, hook
+past the last wire), crashed (airframe on the ship, the hook at deck height short of the ramp,
+or in the sea; the cause is in the outcome), diverged, time_limit (no landing by the end),
+completed (Experiment 1: flew the whole time).
 """
 
 from __future__ import annotations
@@ -43,8 +46,8 @@ from functools import cached_property
 import mujoco
 import numpy as np
 from dm_control.rl import control
-from dm_env import specs
 from dm_control.utils import rewards
+from dm_env import specs
 
 from mjctl import assets, frames
 from mjctl.actuators import P0_ENGINE_DEN, P0_ENGINE_NUM, ServoBank, TransferFunction, p0_servos
@@ -347,6 +350,7 @@ class CarrierScenario:
                 "engine": engine, "gear": gear, "command": trim_cmd, "surfaces": trim_cmd[:, :4].copy(),
                 "thrust": np.full(n, self.trim["thrust"]),
                 "wind": np.zeros((n, 3)), "touchdown_time": np.full(n, np.nan), "touchdown": np.full((n, 2), np.nan),
+                "ramp_strike": np.zeros(n, bool), "crash": np.full(n, "", dtype=object),
                 "dist": np.zeros(n), "closing": np.full(n, self.closing_nominal)}
 
     def initial_state(self, draws: dict) -> tuple[np.ndarray, np.ndarray]:
@@ -445,10 +449,15 @@ class CarrierScenario:
         return specs.BoundedArray((5,), float, lo, hi, name="flap,elevator,aileron,rudder,throttle")
 
     def actuate(self, cmd: np.ndarray, draws: dict) -> None:
-        """The command goes to the servos and engine (force models); after touchdown: surfaces
-        neutral, idle.  No MuJoCo actuators."""
+        """The command goes to the servos and engine (force models); no MuJoCo actuators.  After
+        touchdown the approach is over: flaps up (lift dumped, so it stays on its wheels),
+        elevator held at the trim, idle; aileron and rudder stay the autopilot's (wings level
+        and the centreline, so a one-wheel touchdown does not roll it onto a wing)."""
+        cmd = np.asarray(cmd, float)
         landed = np.isfinite(draws["touchdown_time"])[:, None]
-        draws["command"] = np.where(landed, 0.0, np.asarray(cmd, float))
+        rollout = np.concatenate([np.zeros((cmd.shape[0], 1)), np.full((cmd.shape[0], 1), self.trim["elevator"]),
+                                  cmd[:, 2:4], np.zeros((cmd.shape[0], 1))], axis=1)
+        draws["command"] = np.where(landed, rollout, cmd)
         return None
 
     def wrench(self, t: np.ndarray, k: int, state: dict, draws: dict) -> np.ndarray:
@@ -487,18 +496,24 @@ class CarrierScenario:
         """Path state for the next reference; latch the touchdown point, where the hook (the
         guided point) first reaches the deck plane (interpolated between control samples), or
         where it is at the first wheel contact if that comes first (its distance past the DTP
-        and right of the axis, m); the first wheel contact's time (the approach ends there);
-        and tell the gear (bolters)."""
+        and right of the axis, m); a hook at deck height short of the ramp is a ramp strike
+        (the hook has no collision geom: this is its collision with the stern); the first wheel
+        contact's time (the approach ends there); and tell the gear (bolters)."""
         before = draws["hook"]
         self._path_state(state, draws)
         after = draws["hook"]
         open_ = ~np.isfinite(draws["touchdown"][:, 0])
         crossed = open_ & (before[:, 2] > 0.0) & (after[:, 2] <= 0.0)
+        frac = (before[:, 2] / np.maximum(before[:, 2] - after[:, 2], 1e-12))[:, None]
+        point = before + frac * (after - before)
+        # a hook that reaches the deck's height short of the ramp hits the stern (ramp strike)
+        short = crossed & (self.geometry.touchdown_m - point[:, 0] < 0.0)
+        draws["ramp_strike"] |= short
+        crossed &= ~short
         wheels = open_ & ~crossed & contact["on_deck"]  # on its wheels with the hook still above the deck
-        if np.any(crossed | wheels):
-            frac = (before[:, 2] / np.maximum(before[:, 2] - after[:, 2], 1e-12))[:, None]
-            point = np.where(crossed[:, None], before + frac * (after - before), after)
-            latch = crossed | wheels
+        latch = crossed | wheels
+        if np.any(latch):
+            point = np.where(crossed[:, None], point, after)
             draws["touchdown"][latch] = np.stack([-point[:, 0], point[:, 1]], axis=1)[latch]
         new = contact["on_deck"] & ~np.isfinite(draws["touchdown_time"])
         draws["touchdown_time"][new] = t
@@ -514,7 +529,14 @@ class CarrierScenario:
         gear = draws["gear"]
         rel_vel = state["vel"] - state["ship_u"][:, None] * np.array([1.0, 0.0, 0.0])
         stopped = (gear.engaged >= 0) & (np.abs(frames.dot3(rel_vel, self.axis)) < STOPPED_MPS)
-        crashed = contact["airframe"] | (state["pos"][:, 2] < SEA_CLEARANCE_M)
+        in_sea = state["pos"][:, 2] < SEA_CLEARANCE_M
+        crashed = contact["airframe"] | in_sea | draws["ramp_strike"]
+        if np.any(crashed):  # why, for the trial's outcome
+            landed = np.isfinite(draws["touchdown_time"])
+            cause = np.where(draws["ramp_strike"], "ramp strike (hook at deck height short of the ramp)",
+                             np.where(in_sea, "in the sea", np.where(landed, "airframe on the deck after touchdown",
+                                                                     "airframe hit the ship")))
+            draws["crash"] = np.where(crashed & (draws["crash"] == ""), cause, draws["crash"])
         if last:
             out[:] = STATUS_TIME_LIMIT if self.cfg.approach.land else STATUS_COMPLETED
         out[gear.bolter] = STATUS_BOLTER
@@ -535,6 +557,8 @@ class CarrierScenario:
                "touchdown_long_m": float(hook[0]) if np.isfinite(hook[0]) else None,
                "touchdown_lateral_m": float(hook[1]) if np.isfinite(hook[1]) else None,
                "wire": wire + 1 if wire >= 0 else None}
+        if draws["crash"][i]:
+            out["crash"] = str(draws["crash"][i])
         if point is not None:
             out["sweep"] = {"channel": point[0], "error": point[1]}
         return out

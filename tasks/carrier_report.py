@@ -74,12 +74,13 @@ def convergence_markdown(summary: dict, paper: dict, records=None) -> str:
             cells = []
             for v in SWEEP_VALUES:
                 tc, status = by.get((c, ch, v), (float("nan"), "missing"))
-                cells.append("-" if v == 0 else (f"{tc:.1f}" if np.isfinite(tc) else f"not ({status})"))
+                cells.append("-" if v == 0 else (f"{tc:.1f}" if np.isfinite(tc) else
+                                                  ("not yet" if status == "completed" else status)))
             lines.append(f"| {ch} ({UNITS[ch]}) | " + " | ".join(cells)
                          + f" | {TIMES[LOOP_OF[ch]]:g} | {P0_CONVERGENCE_S[ch]:g} |")
         lines.append("")
     lines.append("Converged: |e| stays within max(5 % of |e(0)|, floor) to the end of the 30 s run (floors 0.05 m, "
-                 "0.05 m/s, 0.05 deg); 'not': still outside at the end.  Our bounds are P0's predefined times x "
+                 "0.05 m/s, 0.05 deg); 'not yet': still outside it at the end of the run.  Our bounds are P0's predefined times x "
                  "P0_TIME_SCALE (controllers/acls.py): with P0's own times the cascade is unstable on this aircraft.")
     return "\n".join(lines) + "\n"
 
@@ -160,7 +161,8 @@ def experiment2_figures(out: Path, summary: dict, records) -> list[Path]:
             ax.plot(a["time"][s], a[f"truth/d_{ch}"][s], "k", lw=0.8, label="actual (the wind)")
             ax.plot(a["time"][s], a[f"diag/d_obs_{ch}"][s, 0], "tab:blue", lw=0.8, label="observed (PTDOB)")
             if shown == "ptc_dobp":
-                ax.plot(a["time"][s], a[f"diag/d_comp_{ch}"][s, 0], "tab:red", lw=0.8, label="predicted (FFRLS d_cp)")
+                ax.plot(a["time"][s], a[f"diag/d_comp_{ch}"][s, 0], "tab:red", lw=0.8, ls="--",
+                        label="predicted (FFRLS d_cp)")
             ax.set_ylabel(label)
         axes[0].legend(fontsize=7)
         axes[1].set_xlabel("time (s)")

@@ -49,3 +49,20 @@ def test_same_state_renders_identically_and_compare_panels(run_file, tmp_path):
 def test_bad_camera_is_a_clear_error(run_file, tmp_path):
     with pytest.raises(RenderError, match="cameras are .*track"):
         render_video([run_file], tmp_path / "x.mp4", camera="nope", size=(64, 64), progress=False)
+
+
+def test_a_carrier_landing_renders_from_the_chase_and_lso_cameras(tmp_path):
+    """The last seconds of an approach: the chase camera keeps the aircraft in view (its
+    centre changes little while the ship grows), the LSO camera sees the ship and the sky."""
+    task = "carrier.experiment2"
+    over = ["approach.time_to_touchdown_s=1.5", "approach.duration_s=1.0", "wind.enabled=false"]
+    env = registry.load(task, seed=0, overrides=over)
+    r = runner.run_episode(env, make("ptc", env.task.scenario.params, 0.01), task)
+    path = trajectory.save(tmp_path / "landing.npz", r.arrays, r.meta)
+    run = _load(path)
+    for camera in ("chase", "lso"):
+        ren = FrameRenderer(run, 160, 96, camera, "fast")
+        first, last = ren.render(run.qpos[0]), ren.render(run.qpos[-1])
+        ren.close()
+        assert first.std() > 10 and last.std() > 10, camera
+        assert np.abs(first.astype(int) - last.astype(int)).mean() > 1, camera  # the scene moved

@@ -1,7 +1,10 @@
 <!-- Douglas A-4 Skyhawk (JSBSim A4.xml data, params.toml): the rigid body, landing gear and
      tailhook.  Body frame FLU at the centre of mass: x forward, y left, z up.  Gear positions
-     from A4.xml's BOGEY contacts relative to its CG (nose 5.97 m ahead, mains 0.30 m behind and
-     0.75 m either side, all 1.21 m below); each is a sphere that MuJoCo's contact touches down.
+     from A4.xml's BOGEY contacts relative to its CG (nose 5.97 m ahead, mains 0.30 m behind, all
+     1.21 m below), except the main-gear track: A4.xml's 1.51 m (an Aeromatic estimate) is the
+     real A-4's 2.37 m (7 ft 9.5 in, published dimensions), mains 1.185 m either side; with the
+     estimate a 10 deg wing-low touchdown rolled the aircraft onto a wing.  Each wheel is a
+     sphere that MuJoCo's contact touches down.
      Aerodynamics, thrust and surfaces are force models (mjctl.aero.fixedwing). -->
 <mujoco model="a4">
   <default>
@@ -27,11 +30,13 @@
       <geom name="fin" class="a4_visual" type="box" pos="-5.0 0 1.4" size="0.9 0.06 1.2" rgba="0.65 0.67 0.7 1"/>
       <geom name="htail" class="a4_visual" type="box" pos="-5.3 0 1.9" size="0.6 1.7 0.05" rgba="0.65 0.67 0.7 1"/>
       <geom name="nose_gear" class="a4_gear" pos="5.97 0 -1.208"/>
-      <geom name="left_main" class="a4_gear" pos="-0.305 0.754 -1.208"/>
-      <geom name="right_main" class="a4_gear" pos="-0.305 -0.754 -1.208"/>
+      <geom name="left_main" class="a4_gear" pos="-0.305 1.185 -1.208"/>
+      <geom name="right_main" class="a4_gear" pos="-0.305 -1.185 -1.208"/>
       <geom name="hook_bar" class="a4_visual" type="capsule" fromto="-4.2 0 -0.6 -5.08 0 -1.30" size="0.04" rgba="0.9 0.8 0.1 1"/>
       <site name="hook" pos="-5.08 0 -1.30" size="0.08"/>
       <site name="imu" pos="0 0 0"/>
+      <!-- follows the aircraft from behind and to its left, world-aligned (mjctl render --camera chase) -->
+      <camera name="chase" mode="trackcom" pos="-35 14 7" xyaxes="-0.371 -0.928 0 0.170 -0.068 0.983"/>
     </body>
   </worldbody>
   <sensor>

@@ -11,10 +11,12 @@
   <option timestep="0.001" integrator="implicitfast" density="0" viscosity="0" gravity="0 0 -9.81"/>
   <visual>
     <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5"/>
-    <map znear="0.05" zfar="6000"/>
+    <!-- znear and zfar are fractions of the model's extent (1200 m here): 2.4 m and 12 km -->
+    <map znear="0.002" zfar="10"/>
     <global offwidth="1920" offheight="1080"/>
   </visual>
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.42 0.6 0.85" rgb2="0.85 0.9 0.97" width="256" height="256"/>
     <material name="deck" rgba="0.32 0.33 0.35 1"/>
     <material name="hull" rgba="0.45 0.47 0.5 1"/>
     <material name="sea" rgba="0.08 0.22 0.38 1"/>
