@@ -5,7 +5,8 @@ source tree.  Frames are taken at ``fps`` from the recorded states (nearest samp
 before each frame time), rendered from a named camera (the vehicle's tracking camera by
 default), and written as H.264 MP4 (yuv420p, which ordinary players open) by imageio-ffmpeg's
 bundled ffmpeg.  ``--compare`` renders several runs side by side with their controller names
-burned in.
+burned in.  Where the run recorded the wind at the vehicle (``truth/wind``), a purple arrow
+above its centre of mass shows it (one vehicle size per 10 m/s): the gust is visible.
 """
 
 from __future__ import annotations
@@ -32,6 +33,27 @@ class _Run:
     data: mujoco.MjData
     time: np.ndarray
     qpos: np.ndarray
+    wind: np.ndarray | None = None  # (K, 3) m/s world, the wind at the vehicle
+
+
+def vehicle_body(model: mujoco.MjModel) -> int:
+    """Id of the first body with a free joint (1 if there is none): the vehicle, not a ship on
+    a slide joint or a wall."""
+    for j in range(model.njnt):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            return int(model.jnt_bodyid[j])
+    return 1
+
+
+def vehicle_size(model: mujoco.MjModel) -> float:
+    """The vehicle's size, m: twice the largest reach of its geoms' bounding spheres from its frame."""
+    b = vehicle_body(model)
+    reach = [model.geom_rbound[g] + np.linalg.norm(model.geom_pos[g]) for g in range(model.ngeom)
+             if model.geom_bodyid[g] == b]
+    return 2.0 * float(max(reach, default=0.1))
+
+
+WIND_ARROW_PER_10MPS = 1.0  # vehicle sizes
 
 
 def _load(path: str | Path) -> _Run:
@@ -41,7 +63,7 @@ def _load(path: str | Path) -> _Run:
         raise RenderError(f"{path}: the trajectory carries no model (meta.model_xml); re-run it with this mjctl")
     model = mujoco.MjModel.from_xml_string(xml)
     label = f"{meta.get('controller', '?')}  seed {meta.get('seed', '?')}  {meta.get('status', '')}"
-    return _Run(label, model, mujoco.MjData(model), arrays["time"], arrays["qpos"])
+    return _Run(label, model, mujoco.MjData(model), arrays["time"], arrays["qpos"], arrays.get("truth/wind"))
 
 
 def frame_indices(time: np.ndarray, fps: float) -> np.ndarray:
@@ -69,12 +91,23 @@ class FrameRenderer:
                 "offscreen OpenGL failed (" + f"{type(exc).__name__}: {exc}".splitlines()[0][:120] + "); install "
                 "Debian's libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0 (make setup does), MUJOCO_GL=egl") from None
         self.run, self.camera, self.shadows = run, camera, quality == "full"
+        self.vehicle, self.size = vehicle_body(run.model), vehicle_size(run.model)
 
-    def render(self, qpos: np.ndarray) -> np.ndarray:
+    def render(self, qpos: np.ndarray, wind: np.ndarray | None = None) -> np.ndarray:
+        """The frame at ``qpos``, with the ``wind`` (3,) m/s arrow at the vehicle if given."""
         d = self.run.data
         d.qpos[:] = qpos
         mujoco.mj_forward(self.run.model, d)
         self.renderer.update_scene(d, camera=self.camera)
+        scene = self.renderer.scene
+        if wind is not None and np.linalg.norm(wind) > 1e-6 and scene.ngeom < scene.maxgeom:
+            base = d.xipos[self.vehicle] + np.array([0.0, 0.0, 0.4 * self.size])  # above it, not hidden by it
+            tip = base + WIND_ARROW_PER_10MPS * self.size / 10.0 * np.asarray(wind, float)
+            g = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.zeros(9),
+                                np.array([0.55, 0.2, 0.85, 1.0], np.float32))
+            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.03 * self.size, base, tip)
+            scene.ngeom += 1
         self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
         self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = self.shadows
         return self.renderer.render().copy()
@@ -119,7 +152,8 @@ def render_video(files: list[str | Path], out: str | Path, camera: str = "track"
         for k in range(n_frames):
             panels = []
             for run, ren, idx in zip(runs, renderers, indices, strict=True):
-                img = ren.render(run.qpos[idx[min(k, len(idx) - 1)]])
+                i = idx[min(k, len(idx) - 1)]
+                img = ren.render(run.qpos[i], None if run.wind is None else run.wind[i])
                 panels.append(_burn_label(img, run.label) if len(runs) > 1 else img)
             writer.append_data(np.concatenate(panels, axis=1))
             if bar is not None:

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from mjctl import trajectory
+from mjctl.render import vehicle_body, vehicle_size
 
 PALETTE = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75),
            (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
@@ -140,11 +141,8 @@ class Run:
 
     @property
     def size_m(self) -> float:
-        """The vehicle's size: twice the largest bounding radius of its drawn geoms, m."""
-        b = self.vehicle
-        radii = [self.model.geom_rbound[g] + np.linalg.norm(self.model.geom_pos[g])
-                 for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == b]
-        return 2.0 * float(max(radii, default=0.1))
+        """The vehicle's size, m (``render.vehicle_size``)."""
+        return vehicle_size(self.model)
 
     @property
     def weight_n(self) -> float:
@@ -160,14 +158,6 @@ def _compile(xml: str, where: str) -> mujoco.MjModel:
         return mujoco.MjModel.from_xml_string(xml)
     except ValueError as exc:
         raise ViewerError(f"{where}: its embedded model does not compile ({str(exc).splitlines()[0]})") from None
-
-
-def vehicle_body(model: mujoco.MjModel) -> int:
-    """Id of the first body with a free joint (1 if there is none)."""
-    for j in range(model.njnt):
-        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
-            return int(model.jnt_bodyid[j])
-    return 1
 
 
 def body_poses(model: mujoco.MjModel, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -217,3 +217,27 @@ def test_the_followed_vehicle_is_the_free_body_not_the_ship():
     assert model.body(viewer.vehicle_body(model)).name == "a4"
     sc = registry.entry("perch.case1").scenario(registry.config("perch.case1"))
     assert sc.build_model().body(viewer.vehicle_body(sc.build_model())).name == "quadrotor"
+
+
+def test_a_carrier_landing_in_the_viewer_follows_the_aircraft_and_draws_the_wind(tmp_path):
+    """Server side: a carrier run's bodies (ship and A-4) move with the recording, the followed
+    body is the aircraft, and the disturbance arrow is the recorded wind, scaled to its size."""
+    from mjctl import runner, trajectory
+    from mjctl.controllers import make
+
+    task, over = "carrier.experiment2", ["approach.duration_s=0.5", "wind.gust_start_s=0.0", "wind.gust_duration_s=1.0"]
+    env = registry.load(task, seed=0, overrides=over)
+    r = runner.run_episode(env, make("ptc", env.task.scenario.params, 0.01), task)
+    path = trajectory.save(tmp_path / "landing.npz", r.arrays, r.meta)
+    v = viewer.start([str(path)], port=_free_port())
+    try:
+        run = v.runs[0]
+        assert run.model.body(run.vehicle).name == "a4" and 10.0 < run.size_m < 20.0  # a 12 m aircraft
+        k = len(run.time) - 1
+        v.show_frame(k)
+        np.testing.assert_allclose(v.bodies[0][run.vehicle].position, r.arrays["qpos"][k, 1:4])
+        ship = run.model.body("ship").id
+        assert run.body_pos[k, ship, 0] > run.body_pos[0, ship, 0] + 4.0  # sailing at 10 m/s
+        assert any(name.endswith("/disturbance") for name in v._overlays)
+    finally:
+        v.server.stop()
