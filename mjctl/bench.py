@@ -1,7 +1,8 @@
 """``mjctl bench``: throughput of our closed loop against bare MuJoCo, side by side.
 
 Measured in one process, on the same compiled scene and the same N:
-  (a) bare physics bound: ``Batch.step(nstep=K)`` open loop (hover thrust, no Python per step);
+  (a) bare physics bound: ``Batch.step(nstep=K)`` open loop (the scenario's hold command, e.g.
+      hover thrust, no Python per step);
   (b) our full closed loop through the lock-step batch runner (controller, force models,
       disturbances, noise, logging);
   (c) one episode through the dm-control environment.
@@ -20,10 +21,13 @@ import numpy as np
 from mjctl import runner, trajectory
 
 
-def short_episode(duration_s: float) -> list[str]:
-    """``--set`` overrides for a perching episode of ``duration_s`` that still covers every
-    phase: staging, approach and a little perching."""
+def short_episode(duration_s: float, task: str = "perch.case2") -> list[str]:
+    """``--set`` overrides for an episode of ``duration_s`` that still covers what the task does:
+    perching's staging, approach and a little perching; the last ``duration_s`` of a carrier
+    approach (in the free air, the winds on)."""
     p = duration_s
+    if task.startswith("carrier."):
+        return [f"approach.duration_s={p}", f"approach.time_to_touchdown_s={p + 2.0}"]
     return [f"perch.duration_s={p}", f"perch.staging_end_s={0.4 * p}", f"perch.approach_end_s={0.8 * p}",
             f"perch.climb_ramp_s={0.3 * p}", f"perch.approach_ramp_s={0.3 * p}"]
 
@@ -36,21 +40,25 @@ def bench(task: str = "perch.case2", trials: int = 100, controller: str = "asocc
 
     if trials < 1:
         raise ValueError(f"--trials must be >= 1, got {trials}")
-    overrides = short_episode(duration_s) + list(overrides or [])
+    overrides = short_episode(duration_s, task) + list(overrides or [])
     cfg = registry.config(task, overrides)
     entry = registry.entry(task)
     scenario = entry.scenario(cfg)
     model = scenario.build_model()
     n_physics = scenario.n_control * scenario.n_sub
 
-    # (a) bare physics: the same scene, hover thrust, one call for all steps; the best of three
+    # (a) bare physics: the same scene from the same start, the command that holds it (hover
+    # thrust; a carrier's force models are not run), one call for all steps; the best of three
     # (the bound: a slow outlier on a shared machine would flatter the ratios)
     bare = 0.0
     for _ in range(3):
         batch = mujoco.batch.Batch(model, nsim=trials)
         batch.reset()
-        batch.bind("qpos")[:] = scenario.initial_qpos(trials)
-        batch.bind("ctrl")[:] = scenario.mass_true * 9.81 / 4
+        draws = scenario.sample(np.arange(trials))
+        batch.bind("qpos")[:], batch.bind("qvel")[:] = scenario.initial_state(draws)
+        ctrl = scenario.actuate(scenario.hold_command(trials), draws)
+        if ctrl is not None:
+            batch.bind("ctrl")[:] = ctrl
         batch.forward()
         t0 = time.perf_counter()
         batch.step(nstep=n_physics)

@@ -441,6 +441,10 @@ class CarrierScenario:
         _, cross, height = self.path_coordinates(state["pos"] + self.guide_offset, state["ship_x"])
         return {**st, "altitude": height, "cross_track": cross}
 
+    def hold_command(self, n: int) -> np.ndarray:
+        """The approach trim (n, 5): flap, elevator, aileron, rudder (rad), throttle."""
+        return np.tile(self.params["trim"]["command"], (n, 1))
+
     def action_spec(self, physics=None) -> specs.BoundedArray:
         """The autopilot's command: flap, elevator, aileron, rudder (rad, P0 Table A2 limits)
         and throttle (0..1)."""

@@ -313,6 +313,10 @@ class PerchScenario:
         n = draws["seed"].shape[0]
         return self.initial_qpos(n), np.zeros((n, 6))
 
+    def hold_command(self, n: int) -> np.ndarray:
+        """Hover thrust on every rotor (n, 4) N: what ``mjctl bench``'s bare physics runs with."""
+        return np.full((n, 4), self.mass_true * 9.81 / 4)
+
     def actuate(self, cmd: np.ndarray, draws: dict[str, np.ndarray]) -> np.ndarray:
         """The rotor thrust commands (n, 4) N go to the MuJoCo motor actuators as they are."""
         return cmd

@@ -26,11 +26,11 @@ def _scenario(task: str, overrides: list[str]):
 
 def test_the_approach_starts_trimmed_on_the_path_with_its_initial_errors():
     sc = _scenario("carrier.experiment2", ["wind.enabled=false"])
-    sc.build_model()
+    model = sc.build_model()
     draws = sc.sample(np.array([0]))
     qpos, qvel = sc.initial_state(draws)
     state = sc.state_views(qpos, qvel, np.zeros((1, 0)))
-    obs = sc.observe(0, state, draws, np.zeros((1, 11)))
+    obs = sc.observe(0, state, draws, np.zeros((1, model.nsensordata)))
     ref = sc.reference(0.0, draws)
     # P0 Experiment 2's 1 m errors in height above the DSP and across it; airspeed and alpha at trim
     assert obs["altitude"][0] - ref["h"][0] == pytest.approx(1.0, abs=1e-9)

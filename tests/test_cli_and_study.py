@@ -91,13 +91,15 @@ def test_cli_list(capsys):
     assert "perch.case2" in out and "asocc" in out
 
 
-def test_bench_runs_and_reports_the_contract(tmp_path, capsys):
+@pytest.mark.parametrize("task,controller", [("perch.case1", "asocc"), ("carrier.experiment2", "ptc_dobp")])
+def test_bench_runs_and_reports_the_contract(tmp_path, capsys, task, controller):
     js = tmp_path / "bench.json"
-    assert main(["bench", "--task", "perch.case1", "--trials", "2", "--duration", "1.0", "--json", str(js)]) == 0
+    assert main(["bench", "--task", task, "--controller", controller, "--trials", "2", "--duration", "1.0",
+                 "--json", str(js)]) == 0
     r = json.loads(js.read_text())
     for key in ("bare_steps_per_s", "batch_steps_per_s", "episode_steps_per_s", "batch_over_bare", "episode_over_bare"):
         assert r[key] > 0
-    assert r["task"] == "perch.case1" and r["trials"] == 2
+    assert r["task"] == task and r["trials"] == 2
     assert r["batch_over_bare"] == pytest.approx(r["batch_steps_per_s"] / r["bare_steps_per_s"])
     assert "b/a" in capsys.readouterr().out
 
