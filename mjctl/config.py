@@ -12,6 +12,18 @@ class ConfigError(ValueError):
     """A bad ``--set`` override; the message names the key and what would be right."""
 
 
+def check_rates(control_dt_s: float, physics_dt_s: float, force_dt_s: float) -> None:
+    """The ``sim`` section's periods: control a whole multiple of physics, and the force
+    models' period a whole multiple of physics that divides control (ConfigError otherwise)."""
+    ratio = control_dt_s / physics_dt_s if physics_dt_s > 0 else 0.0
+    if physics_dt_s <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise ConfigError("sim.control_dt_s must be a positive whole multiple of sim.physics_dt_s")
+    every = force_dt_s / physics_dt_s
+    if abs(every - round(every)) > 1e-9 or round(every) < 1 or round(ratio) % round(every):
+        raise ConfigError(f"sim.force_dt_s={force_dt_s}: expected a whole multiple of sim.physics_dt_s "
+                          f"that divides sim.control_dt_s={control_dt_s}")
+
+
 def _known_keys(cfg: Any, prefix: str = "") -> list[str]:
     keys = []
     for f in dataclasses.fields(cfg):

@@ -53,7 +53,7 @@ from mjctl import assets, frames
 from mjctl.actuators import P0_ENGINE_DEN, P0_ENGINE_NUM, ServoBank, TransferFunction, p0_servos
 from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, trim_glide
 from mjctl.arresting_gear import ArrestingGear, CarrierGeometry
-from mjctl.config import ConfigError
+from mjctl.config import ConfigError, check_rates
 from mjctl.scenario_task import make_environment as make_scenario_environment
 from mjctl.wind import CarrierAirwake, OneMinusCosineGust, SteadyWind, SumOfFields
 from mjctl.wind.base import horizontal_axes
@@ -164,15 +164,14 @@ class CarrierTaskConfig:
             raise ConfigError("approach.time_to_touchdown_s and approach.duration_s must be > 0 s")
         if len(self.wind.gust_peak_mps) != 3:
             raise ConfigError(f"wind.gust_peak_mps={self.wind.gust_peak_mps}: expected three values (u, v, w)")
+        over_deck = self.ship.speed_mps * np.cos(np.deg2rad(self.ship.deck_angle_deg)) + self.wind.headwind_mps
+        if self.wind.enabled and self.wind.airwake and over_deck <= 0:
+            raise ConfigError(f"wind.headwind_mps={self.wind.headwind_mps}: the airwake needs wind over the deck "
+                              f"(ship speed along the deck + headwind = {over_deck:.1f} m/s); expected > 0, or "
+                              "wind.airwake=false")
         if self.wind.gust_duration_s <= 0:
             raise ConfigError(f"wind.gust_duration_s={self.wind.gust_duration_s}: expected > 0 s")
-        ratio = s.control_dt_s / s.physics_dt_s
-        if s.physics_dt_s <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-            raise ConfigError("sim.control_dt_s must be a positive whole multiple of sim.physics_dt_s")
-        every = s.force_dt_s / s.physics_dt_s
-        if abs(every - round(every)) > 1e-9 or round(every) < 1 or round(ratio) % round(every):
-            raise ConfigError(f"sim.force_dt_s={s.force_dt_s}: expected a whole multiple of sim.physics_dt_s "
-                              f"that divides sim.control_dt_s={s.control_dt_s}")
+        check_rates(s.control_dt_s, s.physics_dt_s, s.force_dt_s)
         if s.engine_lag_s <= 0:
             raise ConfigError(f"sim.engine_lag_s={s.engine_lag_s}: expected > 0 s")
 

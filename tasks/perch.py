@@ -29,7 +29,7 @@ from dm_control.utils import rewards
 
 from mjctl import assets, frames, metrics
 from mjctl.aero.rotor import RotorGeometry, rotor_induced_drag, surface_effect
-from mjctl.config import ConfigError
+from mjctl.config import ConfigError, check_rates
 from mjctl.scenario_task import ScenarioTask
 from mjctl.scenario_task import make_environment as make_scenario_environment
 
@@ -147,13 +147,7 @@ class PerchTaskConfig:
         p = self.perch
         if not 0 < p.staging_end_s < p.approach_end_s < p.duration_s:
             raise ConfigError("perch: expected 0 < staging_end_s < approach_end_s < duration_s")
-        ratio = self.sim.control_dt_s / self.sim.physics_dt_s
-        if self.sim.physics_dt_s <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-            raise ConfigError("sim.control_dt_s must be a positive whole multiple of sim.physics_dt_s")
-        every = self.sim.force_dt_s / self.sim.physics_dt_s
-        if abs(every - round(every)) > 1e-9 or round(every) < 1 or round(ratio) % round(every):
-            raise ConfigError(f"sim.force_dt_s={self.sim.force_dt_s}: expected a whole multiple of sim.physics_dt_s "
-                              f"that divides sim.control_dt_s={self.sim.control_dt_s}")
+        check_rates(self.sim.control_dt_s, self.sim.physics_dt_s, self.sim.force_dt_s)
 
 
 def default_case1() -> PerchTaskConfig:

@@ -118,6 +118,8 @@ def test_an_approach_far_below_the_path_strikes_the_ship():
 def test_carrier_config_errors_name_the_key():
     with pytest.raises(ConfigError, match="gust_peak_mps.*three values"):
         registry.config("carrier.experiment2", ["wind.gust_peak_mps=4,4"])
+    with pytest.raises(ConfigError, match="airwake needs wind over the deck"):
+        registry.config("carrier.experiment2", ["wind.headwind_mps=-15"])
     with pytest.raises(ConfigError, match="ship.speed_mps"):
         registry.config("carrier.experiment2", ["ship.speed_mps=-3"])
     with pytest.raises(ValueError, match="unknown gain 'wn' for ptc; known gains: y, h"):
