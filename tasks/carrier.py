@@ -51,7 +51,7 @@ from dm_env import specs
 
 from mjctl import assets, frames
 from mjctl.actuators import P0_ENGINE_DEN, P0_ENGINE_NUM, ServoBank, TransferFunction, p0_servos
-from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, trim_glide
+from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, at_body_com, trim_glide
 from mjctl.arresting_gear import ArrestingGear, CarrierGeometry
 from mjctl.config import ConfigError, check_rates
 from mjctl.scenario_task import make_environment as make_scenario_environment
@@ -81,6 +81,13 @@ SWEEP = tuple((ch, v) for ch in ERROR_CHANNELS for v in SWEEP_VALUES)
 CONVERGED_FLOOR = {"longitudinal": 0.05, "lateral": 0.05, "V": 0.05, "alpha": np.deg2rad(0.05),
                    "beta": np.deg2rad(0.05)}
 WHEELS = ("nose_deck", "left_deck", "right_deck")
+STRUTS = ("nose_strut", "left_strut", "right_strut")
+# main-wheel side force: MuJoCo's friction on the sphere wheels is isotropic and low (0.05, so
+# that they roll), a tyre resists sliding sideways: F = -mu N tanh(v_lat / v_slip) along the
+# axle, N the strut's force; the nose wheel castors (no side force) [R: a saturating
+# brush-tyre-like law, mu of a dry deck]
+TYRE_MU = 0.7
+TYRE_SLIP_MPS = 0.2
 SEA_CLEARANCE_M = 3.0  # CoM this low over the sea: in the water
 STOPPED_MPS = 0.5  # an engaged aircraft this slow along the deck is arrested
 
@@ -282,6 +289,20 @@ class CarrierScenario:
         self.nq, self.nv = model.nq, model.nv
         self.sensor_index = {name: int(model.sensor(name).adr[0])
                              for name in (*WHEELS, "fuselage_ship", "wing_ship")}
+        # the wrench is computed about the body origin (the aircraft's CG); MuJoCo applies
+        # xfrc_applied at this body's own centre of mass, which the strut wheels' masses move off it
+        self.body_com = model.body_ipos[self.body_id].copy()
+        struts = [model.joint(name) for name in STRUTS]
+        q, v = [int(model.jnt_qposadr[j.id]) for j in struts], [int(model.jnt_dofadr[j.id]) for j in struts]
+        if q != list(range(q[0], q[0] + 3)) or v != list(range(v[0], v[0] + 3)):
+            raise ValueError(f"the A-4's strut joints must be consecutive in qpos/qvel, got {q}, {v}")
+        self.strut_q, self.strut_v = slice(q[0], q[0] + 3), slice(v[0], v[0] + 3)  # slices: views, not copies
+        self.strut_k = np.array([model.jnt_stiffness[j.id] for j in struts])
+        self.strut_c = np.array([model.dof_damping[model.jnt_dofadr[j.id]] for j in struts])
+        # each wheel's contact point in the body frame at zero stroke: the strut's origin, one radius down
+        self.wheel_body = np.array([model.body_pos[model.body(name).id] - [0.0, 0.0, model.geom_size[g][0]]
+                                    for name, g in zip(STRUTS, (model.geom("nose_gear").id, model.geom("left_main").id,
+                                                               model.geom("right_main").id), strict=True)])
         return model
 
     def perturb_batch(self, batch, draws: dict) -> None:
@@ -387,7 +408,7 @@ class CarrierScenario:
         q0, v0 = self.q0, self.v0
         state = {"qpos": qpos, "qvel": qvel, "act": act, "pos": qpos[:, q0:q0 + 3], "quat": qpos[:, q0 + 3:q0 + 7],
                  "vel": qvel[:, v0:v0 + 3], "omega": qvel[:, v0 + 3:v0 + 6], "ship_x": qpos[:, self.ship_q],
-                 "ship_u": qvel[:, self.ship_v]}
+                 "ship_u": qvel[:, self.ship_v], "strut_q": qpos[:, self.strut_q], "strut_v": qvel[:, self.strut_v]}
         self.refresh_state(state)
         return state
 
@@ -480,8 +501,30 @@ class CarrierScenario:
         pull = draws["gear"](pos + arm - ship, hook_vel - ship_vel)
         total[:, :3] += pull
         total[:, 3:] += frames.cross(arm, pull)
+        strut_force = np.maximum(self.strut_k * state["strut_q"] + self.strut_c * state["strut_v"], 0.0)  # (n, 3) N
+        if np.any(strut_force[:, 1:] > 0.0):
+            self._tyre_side_force(total, state, ship_vel, strut_force)
+        total = at_body_com(total, rot, self.body_com)  # computed about the origin, applied at the body's CoM
         draws["wind"], draws["surfaces"], draws["thrust"] = wind, surfaces, thrust
         return total
+
+    def _tyre_side_force(self, total: np.ndarray, state: dict, ship_vel: np.ndarray, normal: np.ndarray) -> None:
+        """Add the main wheels' side force (TYRE_MU, TYRE_SLIP_MPS) to the CoM wrench ``total``:
+        along each axle (the body y axis in the deck plane), against the contact point's sideways
+        velocity over the deck, with the strut's force (n, 3) N as the wheel's load.  Applied to
+        the airframe: the strut carries it (its slide joint is along z only)."""
+        rot, pos, vel, omega = state["rotmat"], state["pos"], state["vel"], state["omega"]
+        axle = rot[:, :, 1].copy()
+        axle[:, 2] = 0.0
+        axle /= np.maximum(np.sqrt(axle[:, 0] ** 2 + axle[:, 1] ** 2), 1e-9)[:, None]
+        for j in (1, 2):  # the main wheels
+            point = np.broadcast_to(self.wheel_body[j], pos.shape)
+            arm = frames.rotate(rot, point)
+            v = vel + frames.rotate(rot, frames.cross(omega, point)) - ship_vel
+            side = -TYRE_MU * normal[:, j] * np.tanh(frames.dot3(v, axle) / TYRE_SLIP_MPS)
+            force = side[:, None] * axle
+            total[:, :3] += force
+            total[:, 3:] += frames.cross(arm, force)
 
     def recorded_truth(self, draws: dict) -> dict[str, np.ndarray]:
         """Live truth (not a function of the recorded state): the wind at the CoM (world, m/s),

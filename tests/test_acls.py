@@ -9,7 +9,7 @@ import numpy as np
 
 from mjctl import assets, frames
 from mjctl.actuators import ServoBank, p0_servos
-from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, trim_glide
+from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, at_body_com, trim_glide
 from mjctl.controllers.acls import ACLSCascade
 
 
@@ -53,7 +53,8 @@ def _fly(variant: dict, seconds: float, errors: dict) -> tuple[np.ndarray, np.nd
         surfaces = servos.step(cmd[:, :4])
         w = aero_wrench(k, rot, data.qvel[None, :3].copy(), data.qvel[None, 3:6].copy(), surfaces)
         w[0, :3] += a4["vehicle"]["thrust_max_n"] * cmd[0, 4] * rot[0, :, 0]
-        data.xfrc_applied[model.body("a4").id] = w[0]
+        body = model.body("a4").id
+        data.xfrc_applied[body] = at_body_com(w, rot, model.body_ipos[body])[0]
         mujoco.mj_step(model, data)
     return np.array(log), cmd, trim_cmd
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from mjctl import assets, frames
-from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, trim_glide
+from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, at_body_com, trim_glide
 from mjctl.arresting_gear import ArrestingGear, CarrierGeometry
 
 SHIP_SPEED = 10.0
@@ -51,7 +51,7 @@ def _step(sc, surfaces: np.ndarray, thrust: float) -> tuple[bool, np.ndarray]:
     r = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
     w = aero_wrench(sc.k, r, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
     w[0, :3] += thrust * r[0, :, 0]
-    data.xfrc_applied[sc.body] = w[0]
+    data.xfrc_applied[sc.body] = at_body_com(w, r, model.body_ipos[sc.body])[0]
     on_deck = any({c.geom1, c.geom2} & sc.wheels and sc.deck in (c.geom1, c.geom2) for c in data.contact[:data.ncon])
     hook = data.site_xpos[sc.hook].copy()
     vel6 = np.zeros(6)
@@ -94,8 +94,8 @@ def test_a_trimmed_a4_lands_on_the_moving_deck_and_is_arrested():
     s, lat, h = geometry.to_deck((data.qpos[q:q + 3] - ship)[None])[0]
     v_rel = data.qvel[dof:dof + 3] - np.array([data.qvel[sc.ship_dof], 0, 0])
     assert touched and gear.engaged[0] in (1, 2), gear.engaged  # wire 2 or 3, around the DTP
-    # stopped along the landing axis on the deck, which sails on; across it the aircraft still
-    # slides at ~1 m/s: sphere wheels have no cornering stiffness (a known limit of the gear model)
+    # stopped along the landing axis on the deck, which sails on; across it this hand-rolled step
+    # (no tyre side force: the task's wrench has one) lets the aircraft slide at ~1 m/s
     assert abs(v_rel @ geometry.axis) < 0.5 and abs(v_rel[2]) < 0.1
     assert 0.9 < h < 2.5 and abs(lat) < geometry.wire_half_span_m  # on its wheels, on the landing area
     # the hook ran out the gear's runout, lengthened by the trim thrust still pushing

@@ -81,7 +81,12 @@ def test_a_short_experiment_2_lands_on_the_sailing_deck_and_is_arrested(controll
     v_ship = a["qvel"][-1, sc.ship_v]
     assert v_ship == pytest.approx(10.0, abs=0.01)
     # (the last sample is the start of the period whose end found it below STOPPED_MPS)
-    assert abs(a["qvel"][-1, sc.v0:sc.v0 + 3] @ sc.axis - v_ship * sc.axis[0]) < 1.0
+    v_rel = a["qvel"][:, sc.v0:sc.v0 + 3] - a["qvel"][:, [sc.ship_v]] * np.array([1.0, 0.0, 0.0])
+    assert abs(v_rel[-1] @ sc.axis) < 1.0
+    # the struts keep it on its wheels through the arrest, the tyres stop it sliding sideways
+    after = a["time"] >= out["touchdown_time_s"]
+    assert a["truth/on_deck"][after].mean() > 0.95
+    assert abs(v_rel[-1] @ sc.right) < 0.2
 
 
 def test_experiment_1_converges_within_the_predefined_times():

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from mjctl import assets, frames
-from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, air_data, body_forces_frd, trim_glide
+from mjctl.aero.fixedwing import FixedWingCoefficients, aero_wrench, air_data, at_body_com, body_forces_frd, trim_glide
 
 with open(assets.path("aerosonde", "params.toml"), "rb") as f:
     PARAMS = tomllib.load(f)
@@ -95,7 +95,7 @@ def _hold(model, body_name, k, trim, va, gamma, flap, seconds=3.0):
         rot = frames.quat_to_rotmat(data.qpos[None, q + 3:q + 7])
         w = aero_wrench(k, rot, data.qvel[None, dof:dof + 3].copy(), data.qvel[None, dof + 3:dof + 6].copy(), surfaces)
         w[0, :3] += trim["thrust"] * rot[0, :, 0]
-        data.xfrc_applied[body] = w[0]
+        data.xfrc_applied[body] = at_body_com(w, rot, model.body_ipos[body])[0]
         mujoco.mj_step(model, data)
     t = data.time
     expected = p0 + t * va * np.array([np.cos(gamma), 0.0, np.sin(gamma)])

@@ -131,6 +131,16 @@ def aero_wrench(k: FixedWingCoefficients, rotmat: np.ndarray, vel_world: np.ndar
     return wrench
 
 
+def at_body_com(wrench: np.ndarray, rotmat: np.ndarray, com_body: np.ndarray) -> np.ndarray:
+    """``wrench`` (n, 6), world force and torque about the body origin (the reference CG of the
+    aerodynamic data), as ``xfrc_applied`` wants it: MuJoCo applies that at the body's own centre
+    of mass ``com_body`` (body frame, ``model.body_ipos``), so the torque gains (origin - com) x F."""
+    out = wrench.copy()
+    out[:, 3:] += frames.cross(frames.rotate(rotmat, np.broadcast_to(-np.asarray(com_body, float), wrench[:, :3].shape)),
+                               wrench[:, :3])
+    return out
+
+
 def trim_glide(k: FixedWingCoefficients, mass_kg: float, airspeed: float, gamma_rad: float, flap_rad: float,
                thrust_max_n: float, gravity: float = 9.81) -> dict[str, float]:
     """Steady wings-level flight on a straight path of flight-path angle ``gamma_rad``
