@@ -74,10 +74,11 @@ RATE_MAX = np.array([0.6, 0.25, 0.25])  # p, q, r, rad/s
 REF_RATE_MAX = {"gamma": 0.05, "chi": 0.08, "mu": np.deg2rad(15.0), "rates": np.array([1.0, 0.3, 0.3])}
 # the loops that observe (and predict) their disturbance.  P0 Appendix A puts disturbances in
 # the guidance (d_1: the wind itself), heading (d_chi), flight-path (d_gamma) and speed (d_V)
-# channels.  Measured here (carrier.experiment2, 4 seeds, ptc_dob): observers in y, h and V
-# give longitudinal ME 0.61 m / lateral 2.73 m (ptc: 2.39 / 7.19); adding the gamma observer
-# doubles the longitudinal error (1.34 m), adding the chi one makes the lateral loop oscillate
-# (10.7 m, one crash, one bolter): their fast estimates of turbulence feed the inner loops
+# channels.  Measured here (carrier.experiment2, 4 seeds, ptc_dob; `python -c "import
+# mjctl.controllers.acls as a; a.DOB_LOOPS = ('y','h','V','gamma'); from mjctl import study;
+# print(study.compare('carrier.experiment2', ['ptc_dob'], 4, out_dir='/tmp/d'))"`): with y, h, V
+# the longitudinal / lateral ME is 0.61 / 2.77 m; adding gamma, 1.37 m longitudinal; adding chi,
+# 13.0 m lateral and 2 of 4 crashed: their fast estimates of turbulence feed the inner loops
 DOB_LOOPS = ("y", "h", "V")
 # boundary layers of the predefined-time fields (pt_field's floor), per loop, in its units
 FLOORS = {"y": 1.0, "h": 1.0, "chi": 0.05, "attitude": 0.05, "gamma": 0.02, "rates": 0.05, "V": 1.0}

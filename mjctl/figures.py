@@ -58,7 +58,7 @@ def study_figures(out: Path, summary: dict, records) -> list[Path]:
     axes[0].legend(ncol=6, fontsize=7, loc="upper left")
     axes[-1].set_xlabel("time (s); shaded: staging | approach | perching")
     fig.suptitle(f"{summary['task']}: positions and attitude, trial seed {seed}")
-    paths.append(_save(fig, out / "fig_states.png"))
+    paths.append(save_figure(fig, out / "fig_states.png"))
 
     fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
     for name, run in runs.items():
@@ -72,7 +72,7 @@ def study_figures(out: Path, summary: dict, records) -> list[Path]:
     axes[0].legend(ncol=5, fontsize=7)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle("control inputs")
-    paths.append(_save(fig, out / "fig_inputs.png"))
+    paths.append(save_figure(fig, out / "fig_inputs.png"))
 
     if "asocc" in runs:
         a = runs["asocc"]["a"]
@@ -88,11 +88,12 @@ def study_figures(out: Path, summary: dict, records) -> list[Path]:
             _phases(ax, runs["asocc"]["meta"])
         axes[0, 0].legend(fontsize=7)
         fig.suptitle("ASOCC: estimated vs injected disturbance and adaptive gain (estimate also carries contact)")
-        paths.append(_save(fig, out / "fig_observer.png"))
+        paths.append(save_figure(fig, out / "fig_observer.png"))
     return paths
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path) -> Path:
+    """Tight layout, 90 dpi PNG at ``path``; the figure is closed."""
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

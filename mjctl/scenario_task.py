@@ -127,7 +127,7 @@ class ScenarioTask(control.Task):
         self.status = status
         if status == STATUS_RUNNING:
             return None
-        return 1.0 if status in sc.ok_statuses or status in getattr(sc, "metric_statuses", ()) else 0.0
+        return 1.0 if status in sc.metric_statuses else 0.0  # flew the task to its end (success among them)
 
 
 def make_environment(scenario, seed: int = 0) -> control.Environment:

@@ -203,16 +203,6 @@ def load_vehicle_params() -> dict:
         return tomllib.load(f)
 
 
-def _rot_z(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rot_y(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
 class CarrierScenario:
     """Batch-first carrier landing for one config (see the module docstring)."""
 
@@ -255,10 +245,9 @@ class CarrierScenario:
         gamma_air = -np.arcsin(self.closing_nominal * self.slope / v)
         self.trim = trim_glide(self.coefficients, self.mass, v, gamma_air, np.deg2rad(ap.flap_deg), self.thrust_max)
         self.trim["gamma_air"] = float(gamma_air)
-        # the course that follows the drifting path (the crab), air-relative
-        self.crab = float(np.arcsin(self.path_drift / (v * np.cos(gamma_air))))
-        trim_rot = _rot_z(heading) @ _rot_y(-self.trim["pitch"])
-        self.guide_offset = trim_rot @ self.hook_body  # world: CoM -> guided point at the trim attitude
+        # world: CoM -> guided point at the trim attitude (FLU: nose up is a negative pitch about +y)
+        trim_rot = frames.euler_zyx_to_rotmat(np.array([[0.0, -self.trim["pitch"], heading]]))[0]
+        self.guide_offset = trim_rot @ self.hook_body
         trim_cmd = [np.deg2rad(ap.flap_deg), self.trim["elevator"], 0.0, 0.0, self.trim["throttle"]]
         if sim.p0_engine:  # the command that holds the trim thrust through the engine's DC gain
             trim_cmd[4] = self.trim["throttle"] / TransferFunction(P0_ENGINE_NUM, P0_ENGINE_DEN, 1.0).dc_gain
@@ -388,11 +377,10 @@ class CarrierScenario:
         guided = (self.dtp - d0 * self.axis + np.array([0.0, 0.0, d0 * self.slope]))[None] \
             + err[:, 0:1] * np.array([0.0, 0.0, 1.0]) + err[:, 1:2] * self.right
         gamma = self.trim["gamma_air"]
-        for i in range(n):
-            # alpha error: pitch up at the same velocity; beta error: yaw left of the velocity
-            rot = _rot_z(heading + err[i, 4]) @ _rot_y(-(self.trim["pitch"] + err[i, 3]))
-            qpos[i, self.q0:self.q0 + 3] = guided[i] - self.guide_offset
-            qpos[i, self.q0 + 3:self.q0 + 7] = frames.rotmat_to_quat(rot[None])[0]
+        # alpha error: pitch up at the same velocity; beta error: yaw left of the velocity
+        rpy = np.stack([np.zeros(n), -(self.trim["pitch"] + err[:, 3]), heading + err[:, 4]], axis=1)
+        qpos[:, self.q0:self.q0 + 3] = guided - self.guide_offset
+        qpos[:, self.q0 + 3:self.q0 + 7] = frames.euler_zyx_to_quat(rpy)
         v_air = (ap.airspeed_mps + err[:, 2:3]) * (np.cos(gamma) * self.axis + np.sin(gamma) * np.array([0, 0, 1.0]))
         wind = draws["wind_field"](0.0, qpos[:, self.q0:self.q0 + 3])
         qvel[:, self.v0:self.v0 + 3] = v_air + wind
@@ -485,8 +473,9 @@ class CarrierScenario:
         return None
 
     def wrench(self, t: np.ndarray, k: int, state: dict, draws: dict) -> np.ndarray:
-        """World wrench (n, 6) at the CoM this force step: aero (wind-relative), thrust, and the
-        arresting gear's pull on the hook (moved to the CoM)."""
+        """World wrench (n, 6) for ``xfrc_applied`` this force step: aero (wind-relative), thrust,
+        the arresting gear's pull on the hook and the main tyres' side force, summed about the
+        body origin (the CG) and moved to where MuJoCo applies it (``at_body_com``)."""
         now = float(np.max(t))  # trials that ended stopped their clocks; the running ones share this
         rot, pos, vel, omega = state["rotmat"], state["pos"], state["vel"], state["omega"]
         wind = draws["wind_field"](now, pos)
@@ -509,7 +498,7 @@ class CarrierScenario:
         return total
 
     def _tyre_side_force(self, total: np.ndarray, state: dict, ship_vel: np.ndarray, normal: np.ndarray) -> None:
-        """Add the main wheels' side force (TYRE_MU, TYRE_SLIP_MPS) to the CoM wrench ``total``:
+        """Add the main wheels' side force (TYRE_MU, TYRE_SLIP_MPS) to ``total`` (about the origin):
         along each axle (the body y axis in the deck plane), against the contact point's sideways
         velocity over the deck, with the strut's force (n, 3) N as the wheel's load.  Applied to
         the airframe: the strut carries it (its slide joint is along z only)."""

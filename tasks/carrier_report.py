@@ -104,10 +104,7 @@ def _until_touchdown(run: dict) -> slice:
 def experiment2_figures(out: Path, summary: dict, records) -> list[Path]:
     """P0 Figs. 8-16 for the lowest seed of each controller: longitudinal and lateral paths and
     errors, air data, flight states, and actual vs observed vs predicted disturbance."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from mjctl.figures import plt, save_figure  # pyplot on the Agg backend that mjctl.figures sets
 
     runs = _runs(records)
     if not runs:
@@ -135,7 +132,7 @@ def experiment2_figures(out: Path, summary: dict, records) -> list[Path]:
     axes[1, 1].set(xlabel="time (s)", ylabel="lateral error (m)", title="P0 Fig. 11")
     axes[0, 0].legend(fontsize=7)
     fig.suptitle(f"{summary['task']}: landing paths and errors, to touchdown")
-    paths.append(_save(fig, out / "fig_paths.png"))
+    paths.append(save_figure(fig, out / "fig_paths.png"))
 
     fig, axes = plt.subplots(3, 3, figsize=(13, 8), sharex=True)
     keys = [("obs/V", "V (m/s)", 1.0), ("obs/alpha", "alpha (deg)", 57.2958), ("obs/beta", "beta (deg)", 57.2958),
@@ -150,7 +147,7 @@ def experiment2_figures(out: Path, summary: dict, records) -> list[Path]:
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
     fig.suptitle("air data and flight states (P0 Figs. 12-15)")
-    paths.append(_save(fig, out / "fig_states.png"))
+    paths.append(save_figure(fig, out / "fig_states.png"))
 
     shown = next((c for c in ("ptc_dobp", "ptc_dob") if c in runs), None)
     if shown is not None:
@@ -167,16 +164,13 @@ def experiment2_figures(out: Path, summary: dict, records) -> list[Path]:
         axes[0].legend(fontsize=7)
         axes[1].set_xlabel("time (s)")
         fig.suptitle(f"{shown}: actual vs observed vs predicted disturbance (P0 Fig. 16)")
-        paths.append(_save(fig, out / "fig_disturbance.png"))
+        paths.append(save_figure(fig, out / "fig_disturbance.png"))
     return paths
 
 
 def experiment1_figures(out: Path, summary: dict, records) -> list[Path]:
     """P0 Figs. 3-7: each state's error from every initial error, first controller."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from mjctl.figures import plt, save_figure  # pyplot on the Agg backend that mjctl.figures sets
 
     first = next(iter(summary["results"]), None)
     recs = sorted((r for r in records if r.controller == first and r.path and Path(r.path).exists()),
@@ -199,13 +193,4 @@ def experiment1_figures(out: Path, summary: dict, records) -> list[Path]:
     axes[0].legend(ncol=6, fontsize=7)
     axes[-1].set_xlabel("time (s); dotted: P0's claimed convergence time")
     fig.suptitle(f"{summary['task']}, {first}: error responses from initial errors -3..3 (P0 Figs. 3-7)")
-    return [_save(fig, out / "fig_convergence.png")]
-
-
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return path
+    return [save_figure(fig, out / "fig_convergence.png")]
